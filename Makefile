@@ -1,0 +1,35 @@
+# make run: set up .venv and run oscillator + diagnostics (bringup) until Ctrl-C.
+# make test: set up .venv and run the test suite.
+# The first interpreter that runs and is a CPython the ROS 2 Jazzy wheels exist for.
+PYTHON ?= $(shell for p in python3 python3.12 python3.11 python3.13 python3.10; do \
+	$$p -c 'import sys; sys.exit(not (3, 10) <= sys.version_info[:2] <= (3, 13))' \
+	>/dev/null 2>&1 && { echo $$p; break; }; done)
+VENV ?= .venv
+VENV_PYTHON := $(VENV)/bin/python
+INSTALLED := $(VENV)/.installed
+PACKAGE_FILES := requirements.txt setup.py setup.cfg package.xml resource/sdof_ros \
+	$(wildcard config/*.yaml launch/*.py)
+
+# DDS discovery stays on this machine unless the caller says otherwise.
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+
+.PHONY: run test setup clean
+
+setup: $(INSTALLED)
+
+$(INSTALLED): $(PACKAGE_FILES) $(wildcard sdof_ros/*.py)
+	@test -n "$(PYTHON)" || { echo 'no CPython 3.10-3.13 found (the ROS 2 Jazzy wheels need one);' \
+		'set PYTHON=python3.x'; exit 1; }
+	test -x $(VENV_PYTHON) || $(PYTHON) -m venv $(VENV)
+	$(VENV_PYTHON) -m pip install --quiet -r requirements.txt
+	$(VENV_PYTHON) -m pip install --quiet --no-deps --no-build-isolation --force-reinstall .
+	touch $@
+
+run: $(INSTALLED)
+	$(VENV)/bin/bringup --ros-args --params-file config/default.yaml
+
+test: $(INSTALLED)
+	$(VENV_PYTHON) -m pytest test
+
+clean:
+	rm -rf $(VENV) build install log .pytest_cache *.egg-info

@@ -1,0 +1,46 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Console entry points that keep Ctrl-C clean from the very first instant.
+
+The node modules import rclpy, numpy and scipy, which takes a noticeable fraction of a second;
+a Ctrl-C in that time would print a KeyboardInterrupt traceback from inside some import. These
+functions import the node module only once they can catch it.
+"""
+
+import importlib
+
+
+def _run(module_name):
+    try:
+        module = importlib.import_module(module_name)
+    except KeyboardInterrupt:
+        return 0
+    return module.main()
+
+
+def oscillator():
+    """Run sdof_oscillator."""
+    return _run('sdof_ros.oscillator_node')
+
+
+def diagnostics():
+    """Run sdof_diagnostics."""
+    return _run('sdof_ros.diagnostics_node')
+
+
+def bringup():
+    """Run oscillator and diagnostics in one process."""
+    return _run('sdof_ros.bringup')

@@ -1,0 +1,86 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The parameter tables of the oscillator and diagnostics nodes, and their joint rules."""
+
+import numpy as np
+
+from sdof_ros.integrator import discretize
+from sdof_ros.parameters import node_name_or_empty
+from sdof_ros.parameters import non_empty
+from sdof_ros.parameters import ParameterSpec
+from sdof_ros.regime import DEFAULT_CRITICAL_TOLERANCE
+from sdof_ros.system import SdofSystem
+
+MAX_RATE_HZ = 100000.0
+
+_COEFFICIENTS = (
+    ParameterSpec('mass', 1.0, 'Equivalent mass, or moment of inertia for an angular coordinate',
+                  unit='kg or kg*m^2', minimum=0.0, exclusive_minimum=True),
+    ParameterSpec('stiffness', 100.0,
+                  'Equivalent stiffness; negative is allowed and diagnosed as divergent',
+                  unit='N/m or N*m/rad'),
+    ParameterSpec('damping', 1.0,
+                  'Equivalent viscous damping; negative means self-excited',
+                  unit='N*s/m or N*m*s/rad'),
+)
+
+OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
+    ParameterSpec('initial_position', 0.1,
+                  'Position q at the start (and after a reset); a change does not move the '
+                  'running state', unit='m or rad'),
+    ParameterSpec('initial_velocity', 0.0,
+                  'Velocity dq/dt at the start (and after a reset)', unit='m/s or rad/s'),
+    ParameterSpec('rate', 100.0,
+                  'Integration and publish rate: one exact step and one sdof/state message '
+                  'per period', unit='Hz', minimum=0.0, exclusive_minimum=True,
+                  maximum=MAX_RATE_HZ),
+    ParameterSpec('joint_name', 'sdof', 'Name of the joint in sdof/state (JointState.name)',
+                  rule=non_empty, rule_text='not empty'),
+)
+
+DIAGNOSTICS_PARAMETERS = (
+    ParameterSpec('target_node', 'sdof_oscillator',
+                  'Oscillator node whose mass, stiffness and damping are followed (relative '
+                  "names resolve in this node's namespace); empty: use this node's own",
+                  rule=node_name_or_empty, rule_text='a node name or empty', read_only=True),
+    ParameterSpec('critical_damping_tolerance', DEFAULT_CRITICAL_TOLERANCE,
+                  'Relative tolerance on a damping ratio of 1 that still counts as critical',
+                  minimum=0.0, maximum=0.1),
+) + tuple(
+    ParameterSpec(spec.name, spec.default, spec.description + ' (used when target_node is '
+                  'empty)', unit=spec.unit, minimum=spec.minimum,
+                  exclusive_minimum=spec.exclusive_minimum)
+    for spec in _COEFFICIENTS)
+
+
+def system_from(values):
+    """Return the SdofSystem named by a {name: value} parameter set."""
+    return SdofSystem(values['mass'], values['stiffness'], values['damping'])
+
+
+def check_oscillator(values):
+    """
+    Return why a full oscillator parameter set cannot run, or None.
+
+    Each value may be legal alone while the set is not: a huge stiffness over a tiny mass at a
+    low rate overflows the transition matrix, which would turn the state into NaN.
+    """
+    system = system_from(values)
+    phi, gamma = discretize(system, 1.0 / values['rate'])
+    if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):
+        return (f'mass {system.mass!r}, stiffness {system.stiffness!r}, damping '
+                f'{system.damping!r} at rate {values["rate"]!r} Hz overflow one step '
+                f'(|k/m|*dt^2 or |c/m|*dt too large for double precision)')
+    return None

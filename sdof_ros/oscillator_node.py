@@ -1,0 +1,134 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The oscillator node: integrates the equivalent SDOF model and publishes its state."""
+
+import math
+import threading
+import time
+
+from rclpy.node import Node
+from rclpy.qos_overriding_options import QoSOverridingOptions
+
+from sdof_ros.integrator import ExactIntegrator
+from sdof_ros.node_parameters import check_oscillator
+from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
+from sdof_ros.node_parameters import system_from
+from sdof_ros.ros_parameters import ParameterGate
+from sdof_ros.ros_time import run_nodes
+from sdof_ros.ros_time import time_from_ns
+from sdof_ros.sim_clock import Pacer
+from sdof_ros.sim_clock import SimulationClock
+from sensor_msgs.msg import JointState
+
+STATE_TOPIC = 'sdof/state'
+# Catching up more steps than this in one burst gets a throttled warning.
+LATE_STEPS_WARNING = 10
+
+
+class Oscillator(Node):
+    """
+    Node sdof_oscillator: one exact step and one sdof/state message per period.
+
+    A dedicated thread paces the steps against the monotonic clock (deadline k is start +
+    k/rate, so lateness never accumulates) and publishes; the executor serves parameters and
+    services on its own thread. A parameter change swaps the discretised model between two
+    steps, under a lock, keeping position and velocity.
+    """
+
+    def __init__(self, **kwargs):
+        super().__init__('sdof_oscillator', **kwargs)
+        self._lock = threading.Lock()
+        self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=check_oscillator,
+                                   on_change=self._on_parameters)
+        values = self._gate.values
+        self._force = 0.0
+        self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
+                                           values['initial_position'],
+                                           values['initial_velocity'])
+        self._sim_clock = SimulationClock(self.get_clock().now().nanoseconds, values['rate'])
+        self._pacer = Pacer(self._sim_clock.period)
+        self._message = JointState(name=[values['joint_name']])
+        self._state_publisher = self.create_publisher(
+            JointState, STATE_TOPIC, 10,
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._stop_event = threading.Event()
+        self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
+        self._overflow_reported = False
+
+    def start(self):
+        """Start stepping: the first message carries the initial condition at t_0."""
+        self._thread.start()
+
+    def stop(self):
+        """Stop stepping and wait for the stepping thread."""
+        self._stop_event.set()
+        if self._thread.is_alive():
+            self._thread.join()
+
+    def _on_parameters(self, changed):
+        values = self._gate.values
+        with self._lock:
+            if 'joint_name' in changed:
+                self._message.name = [values['joint_name']]
+            if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
+                self._integrator.set_system(system_from(values), 1.0 / values['rate'])
+                self._overflow_reported = False
+            if 'rate' in changed:
+                self._sim_clock.set_rate(values['rate'])
+                self._pacer.restart(self._sim_clock.period)
+
+    def _run(self):
+        try:
+            with self._lock:
+                self._pacer.restart(self._sim_clock.period)
+                self._publish(self._sim_clock.stamp_ns())
+            while not self._stop_event.is_set():
+                with self._lock:
+                    due = self._pacer.due()
+                    if due:
+                        for _ in range(due):
+                            self._integrator.step(self._force)
+                            self._publish(self._sim_clock.advance())
+                        self._pacer.mark_done(due)
+                    wait = self._pacer.next_deadline() - time.monotonic()
+                if due > LATE_STEPS_WARNING:
+                    self.get_logger().warning(
+                        f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
+                        throttle_duration_sec=5.0)
+                if wait > 0.0:
+                    self._stop_event.wait(wait)
+        except Exception:  # noqa: B902 - the context may be shut down under us on Ctrl-C
+            if not self._stop_event.is_set() and self.context.ok():
+                raise
+
+    def _publish(self, stamp_ns):
+        message = self._message
+        message.header.stamp = time_from_ns(stamp_ns)
+        position, velocity = self._integrator.position, self._integrator.velocity
+        message.position = [position]
+        message.velocity = [velocity]
+        message.effort = [self._force]
+        self._state_publisher.publish(message)
+        if not self._overflow_reported and not (math.isfinite(position)
+                                                and math.isfinite(velocity)):
+            self._overflow_reported = True
+            self.get_logger().error(
+                'the state left double precision (unstable system); change the parameters')
+
+
+def main(args=None):
+    """Run the sdof_oscillator node until Ctrl-C."""
+    return run_nodes(lambda: [Oscillator()], args=args,
+                     on_start=lambda nodes: nodes[0].start())

@@ -1,0 +1,136 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Parameter specifications and their rules, independent of rclpy.
+
+Each node lists its parameters as ParameterSpec rows; the ROS shell turns them into declared
+parameters with ParameterDescriptors, and every value reaching a node passes
+ParameterSpec.check first, so the rules and their messages live in one place.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Callable, Optional
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """
+    One parameter: name, default, unit, description and the rule its values obey.
+
+    The type is the type of the default. A floating-point parameter accepts an integer (as
+    people type `2` in `ros2 param set` or a YAML file) and stores it as a float.
+    """
+
+    name: str
+    default: object
+    description: str
+    unit: str = ''
+    minimum: Optional[float] = None
+    maximum: Optional[float] = None
+    exclusive_minimum: bool = False
+    read_only: bool = False
+    rule: Optional[Callable[[object], Optional[str]]] = None
+    rule_text: str = ''
+
+    @property
+    def kind(self):
+        """Return the Python type of the values: float, int, bool or str."""
+        return type(self.default)
+
+    def describe_rule(self):
+        """Return the rule in words, e.g. 'a finite number > 0 (kg)'."""
+        if self.kind is float or self.kind is int:
+            noun = 'a finite number' if self.kind is float else 'an integer'
+            bounds = []
+            if self.minimum is not None:
+                bounds.append(('> ' if self.exclusive_minimum else '>= ') + f'{self.minimum:g}')
+            if self.maximum is not None:
+                bounds.append(f'<= {self.maximum:g}')
+            text = noun + (' ' + ' and '.join(bounds) if bounds else '')
+        else:
+            text = {bool: 'true or false', str: 'a string'}[self.kind]
+        if self.rule_text:
+            text += ', ' + self.rule_text
+        return text + (f' ({self.unit})' if self.unit else '')
+
+    def coerce(self, value):
+        """Return the value in the parameter's type where that loses nothing, else unchanged."""
+        if self.kind is float and isinstance(value, int) and not isinstance(value, bool):
+            as_float = float(value)
+            if as_float == value:
+                return as_float
+        return value
+
+    def check(self, value):
+        """Return None when the value obeys the rule, else the reason, naming the parameter."""
+        reason = self._violation(value)
+        if reason is None:
+            return None
+        return f'{self.name} must be {self.describe_rule()}, got {value!r}: {reason}'
+
+    def _violation(self, value):
+        if value is None:
+            return 'a declared parameter cannot be unset'
+        if isinstance(value, bool) != (self.kind is bool) or not isinstance(value, self.kind):
+            return f'wrong type {type(value).__name__}, expected {self.kind.__name__}'
+        if self.kind is float and not math.isfinite(value):
+            return 'not finite'
+        if self.minimum is not None:
+            if value < self.minimum or (self.exclusive_minimum and value == self.minimum):
+                return 'below the minimum'
+        if self.maximum is not None and value > self.maximum:
+            return 'above the maximum'
+        if self.rule is not None:
+            return self.rule(value)
+        return None
+
+
+def validate(specs, values):
+    """
+    Check a full set of values against their specs; return the first reason or None.
+
+    Parameters
+    ----------
+    specs : iterable of ParameterSpec
+        The rules.
+    values : dict
+        Name to value; names without a spec are ignored.
+
+    """
+    for spec in specs:
+        if spec.name in values:
+            reason = spec.check(values[spec.name])
+            if reason is not None:
+                return reason
+    return None
+
+
+def non_empty(value):
+    """Rule: a string with something in it."""
+    return None if value.strip() else 'empty'
+
+
+def node_name_or_empty(value):
+    """Rule: empty, or a ROS node name, relative or fully qualified."""
+    if value == '':
+        return None
+    body = value[1:] if value.startswith('/') else value
+    parts = body.split('/')
+    for part in parts:
+        if not part or not (part[0].isalpha() or part[0] == '_') or not all(
+                ch.isalnum() or ch == '_' for ch in part):
+            return 'not a valid node name'
+    return None

@@ -1,0 +1,80 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Small helpers shared by the nodes: time stamps and the run-a-node main loop."""
+
+import sys
+
+from builtin_interfaces.msg import Time
+import rclpy
+from rclpy.executors import ExternalShutdownException
+
+from sdof_ros.ros_parameters import ParameterStartupError
+
+
+def time_from_ns(stamp_ns):
+    """Return a builtin_interfaces/Time for integer nanoseconds."""
+    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def run_nodes(make_nodes, args=None, executor=None, on_start=None):
+    """
+    Create nodes, spin them until Ctrl-C or shutdown, and tear down without a traceback.
+
+    Parameters
+    ----------
+    make_nodes : callable
+        Returns the list of nodes to spin; called after rclpy.init.
+    args : list of str, optional
+        Command-line arguments for rclpy.init.
+    executor : rclpy.executors.Executor, optional
+        Executor to spin; the SingleThreadedExecutor by default.
+    on_start : callable, optional
+        Called with the nodes before spinning (to start their threads).
+
+    Returns
+    -------
+    int
+        The process exit status: 0, or 2 when a parameter given at start-up breaks its rule.
+
+    """
+    rclpy.init(args=args)
+    nodes = []
+    try:
+        nodes = make_nodes()
+        executor = executor or rclpy.executors.SingleThreadedExecutor()
+        for node in nodes:
+            executor.add_node(node)
+        if on_start is not None:
+            on_start(nodes)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ParameterStartupError as error:
+        print(f'error: {error}', file=sys.stderr)
+        return 2
+    except Exception:  # noqa: B902
+        # Ctrl-C during start-up shuts the context down under whatever rclpy call runs then;
+        # that call's error is the shutdown, not a fault.
+        if rclpy.ok():
+            raise
+    finally:
+        for node in reversed(nodes):
+            stop = getattr(node, 'stop', None)
+            if stop is not None:
+                stop()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -1,0 +1,156 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Real processes and a real test node, talking over DDS; no rclpy mocks."""
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from ament_index_python.packages import get_package_prefix
+from ament_index_python.packages import PackageNotFoundError
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+PACKAGE = 'sdof_ros'
+
+
+def executable_path(name):
+    """
+    Return where an executable of the package is installed.
+
+    A colcon workspace puts it in <prefix>/lib/sdof_ros, where `ros2 run` looks; a pip install
+    beside the interpreter.
+    """
+    try:
+        candidate = Path(get_package_prefix(PACKAGE)) / 'lib' / PACKAGE / name
+        if candidate.exists():
+            return candidate
+    except PackageNotFoundError:
+        pass
+    return Path(sys.executable).parent / name
+
+
+class NodeProcess:
+    """One package executable running in its own process, its output kept in files."""
+
+    def __init__(self, executable, arguments, ros_arguments, directory):
+        self.name = executable
+        stem = f'{executable}-{time.monotonic_ns()}'
+        self._stdout_path = Path(directory) / f'{stem}.out'
+        self._stderr_path = Path(directory) / f'{stem}.err'
+        command = [str(executable_path(executable)), *arguments]
+        if ros_arguments:
+            command += ['--ros-args', *ros_arguments]
+        with open(self._stdout_path, 'wb') as out, open(self._stderr_path, 'wb') as err:
+            self.process = subprocess.Popen(command, stdout=out, stderr=err, env=os.environ)
+
+    @property
+    def stdout(self):
+        """Everything the process printed on standard output so far."""
+        return self._stdout_path.read_text(errors='replace')
+
+    @property
+    def stderr(self):
+        """Everything the process printed on standard error so far."""
+        return self._stderr_path.read_text(errors='replace')
+
+    def wait(self, timeout=20.0):
+        """Wait for the process to end by itself; return its exit status."""
+        return self.process.wait(timeout=timeout)
+
+    def interrupt(self, timeout=20.0):
+        """Send Ctrl-C (SIGINT) and return the exit status."""
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGINT)
+        return self.process.wait(timeout=timeout)
+
+    def stop(self):
+        """End the process if it still runs: Ctrl-C first, then kill."""
+        if self.process.poll() is None:
+            try:
+                self.interrupt(timeout=10.0)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+
+
+class Probe:
+    """A test-side node in its own context, spun on demand by the test itself."""
+
+    def __init__(self, name='sdof_test_probe'):
+        self.context = Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def spin_until(self, predicate, timeout):
+        """Spin until predicate() is true; return whether it became true in time."""
+        deadline = time.monotonic() + timeout
+        while not predicate():
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return False
+            self.executor.spin_once(timeout_sec=min(0.02, remaining))
+        return True
+
+    def spin_for(self, duration):
+        """Spin for a measuring window of duration seconds (callbacks keep arriving)."""
+        end = time.monotonic() + duration
+        self.spin_until(lambda: time.monotonic() >= end, duration + 1.0)
+
+    def call(self, service_type, name, request, timeout=10.0):
+        """Call a service once it is discovered; return the response."""
+        client = self.node.create_client(service_type, name)
+        try:
+            assert self.spin_until(client.service_is_ready, timeout), f'no service {name}'
+            future = client.call_async(request)
+            assert self.spin_until(future.done, timeout), f'{name} did not answer'
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def set_parameters(self, node_name, parameters, atomically=False):
+        """Set {name: value} on a remote node; return the SetParametersResult list."""
+        from rcl_interfaces.srv import SetParameters
+        from rcl_interfaces.srv import SetParametersAtomically
+        messages = [Parameter(name, value=value).to_parameter_msg()
+                    for name, value in parameters.items()]
+        if atomically:
+            response = self.call(SetParametersAtomically,
+                                 f'{node_name}/set_parameters_atomically',
+                                 SetParametersAtomically.Request(parameters=messages))
+            return [response.result]
+        response = self.call(SetParameters, f'{node_name}/set_parameters',
+                             SetParameters.Request(parameters=messages))
+        return list(response.results)
+
+    def get_parameters(self, node_name, names):
+        """Return {name: ParameterValue message} from a remote node."""
+        from rcl_interfaces.srv import GetParameters
+        response = self.call(GetParameters, f'{node_name}/get_parameters',
+                             GetParameters.Request(names=list(names)))
+        return dict(zip(names, response.values))
+
+    def close(self):
+        """Destroy the node and shut the context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

@@ -1,0 +1,37 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The bringup executable, as `make run` starts it."""
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULTS = str(ROOT / 'config' / 'default.yaml')
+
+
+def test_bringup_prints_a_readout_and_stops_after_its_duration(launch):
+    process = launch('bringup', '--duration', '3.5', ros_arguments=['--params-file', DEFAULTS])
+    assert process.wait(timeout=30.0) == 0, process.stderr
+    lines = [line for line in process.stdout.splitlines() if line.startswith('t=')]
+    assert len(lines) >= 2, process.stdout
+    # config/default.yaml: m = 1, k = 100, c = 1, so zeta = 1 / (2 sqrt(100)) = 0.05.
+    assert 'regime=underdamped' in lines[-1] and 'zeta=0.05' in lines[-1]
+    assert 'Traceback' not in process.stderr
+
+
+def test_bringup_stops_cleanly_on_ctrl_c(launch, probe):
+    process = launch('bringup', ros_arguments=['--params-file', DEFAULTS])
+    assert probe.spin_until(lambda: 't=' in process.stdout, 30.0), process.stderr
+    assert process.interrupt() == 0
+    assert 'Traceback' not in process.stderr, process.stderr

@@ -1,0 +1,138 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""sdof_oscillator in its own process, seen by a test node over DDS."""
+
+import math
+import time
+
+import pytest
+from rcl_interfaces.msg import ParameterType
+from sensor_msgs.msg import JointState
+
+MASS, STIFFNESS, DAMPING = 2.0, 50.0, 1.0
+RATE = 200.0
+PERIOD_NS = 5_000_000
+
+
+def propagate(m, k, c, x0, v0, t):
+    """Return the closed-form free response (x, v) of an underdamped system after t seconds."""
+    sigma = c / (2 * m)
+    wd = math.sqrt(k / m - sigma ** 2)
+    e = math.exp(-sigma * t)
+    cos, sin = math.cos(wd * t), math.sin(wd * t)
+    x = e * (x0 * cos + (v0 + sigma * x0) / wd * sin)
+    v = e * (v0 * cos - (wd * x0 + sigma * (v0 + sigma * x0) / wd) * sin)
+    return x, v
+
+
+def stamp_ns(message):
+    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+
+
+class StateRecorder:
+
+    def __init__(self, probe, topic='/sdof/state'):
+        self.messages = []
+        self.arrivals = []
+        probe.node.create_subscription(JointState, topic, self._on_message, 100)
+
+    def _on_message(self, message):
+        self.messages.append(message)
+        self.arrivals.append(time.monotonic())
+
+
+@pytest.fixture
+def oscillator(launch, probe):
+    process = launch('oscillator', ros_arguments=[
+        '-p', f'mass:={MASS}', '-p', f'stiffness:={STIFFNESS}', '-p', f'damping:={DAMPING}',
+        '-p', 'initial_position:=0.2', '-p', f'rate:={RATE}', '-p', 'joint_name:=spring'])
+    recorder = StateRecorder(probe)
+    assert probe.spin_until(lambda: len(recorder.messages) >= 5, 30.0), process.stderr
+    yield process, recorder
+    assert process.interrupt() == 0, process.stderr
+    assert 'Traceback' not in process.stderr, process.stderr
+
+
+def assert_free_motion(messages, m, k, c, tolerance=1e-9):
+    """Each message follows from the first by the closed form (stamps give the time)."""
+    first = messages[0]
+    x0, v0 = first.position[0], first.velocity[0]
+    amplitude = math.hypot(x0, v0 / math.sqrt(k / m))
+    for message in messages[1:]:
+        t = (stamp_ns(message) - stamp_ns(first)) * 1e-9
+        x, v = propagate(m, k, c, x0, v0, t)
+        assert abs(message.position[0] - x) <= tolerance * amplitude, (t, message.position[0], x)
+        assert abs(message.velocity[0] - v) <= tolerance * amplitude * math.sqrt(k / m)
+
+
+def test_publishes_at_the_rate_with_uniform_stamps_and_exact_motion(oscillator, probe):
+    process, recorder = oscillator
+    start = len(recorder.messages)
+    probe.spin_for(2.0)
+    window = recorder.messages[start:]
+    elapsed = recorder.arrivals[-1] - recorder.arrivals[start]
+    achieved = (len(window) - 1) / elapsed
+    assert achieved == pytest.approx(RATE, rel=0.05)
+    stamps = [stamp_ns(m) for m in recorder.messages]
+    assert {b - a for a, b in zip(stamps, stamps[1:])} == {PERIOD_NS}
+    assert all(m.name == ['spring'] and list(m.effort) == [0.0] for m in recorder.messages)
+    assert_free_motion(recorder.messages, MASS, STIFFNESS, DAMPING)
+
+
+def test_rejected_parameters_keep_old_values_and_state(oscillator, probe):
+    process, recorder = oscillator
+    for value in (-1.0, 0, math.nan, 'heavy'):
+        [result] = probe.set_parameters('/sdof_oscillator', {'mass': value})
+        assert not result.successful
+        assert result.reason.startswith('mass must be a finite number > 0 (kg or kg*m^2), got')
+        assert repr(value) in result.reason
+    # All or nothing: the valid damping in a rejected atomic set is not applied either.
+    [result] = probe.set_parameters('/sdof_oscillator', {'damping': 9.0, 'mass': -3.0},
+                                    atomically=True)
+    assert not result.successful and 'mass' in result.reason
+    values = probe.get_parameters('/sdof_oscillator', ['mass', 'damping'])
+    assert values['mass'].double_value == MASS
+    assert values['damping'].double_value == DAMPING
+    count = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 20, 5.0)
+    # The motion never saw other coefficients: one closed form from the first message to now.
+    assert_free_motion(recorder.messages, MASS, STIFFNESS, DAMPING)
+    assert 'mass must be a finite number' in process.stderr  # logged for the operator too
+
+
+def test_integer_value_for_a_double_is_accepted_and_state_is_kept(oscillator, probe):
+    process, recorder = oscillator
+    [result] = probe.set_parameters('/sdof_oscillator', {'mass': 3})
+    assert result.successful, result.reason
+    value = probe.get_parameters('/sdof_oscillator', ['mass'])['mass']
+    assert value.type == ParameterType.PARAMETER_DOUBLE and value.double_value == 3.0
+    changed_at = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) >= changed_at + 40, 5.0)
+    # Position and velocity carry over the change: no jump between consecutive messages
+    # larger than one step of motion allows.
+    positions = [m.position[0] for m in recorder.messages]
+    steps = [abs(b - a) for a, b in zip(positions, positions[1:])]
+    max_speed = max(abs(m.velocity[0]) for m in recorder.messages)
+    assert max(steps) <= max_speed * PERIOD_NS * 1e-9 * 1.01
+    # Well after the change the motion is that of the new mass.
+    assert_free_motion(recorder.messages[changed_at + 10:], 3.0, STIFFNESS, DAMPING)
+
+
+def test_bad_start_up_parameter_stops_with_one_line_reason(launch):
+    process = launch('oscillator', ros_arguments=['-p', 'rate:=-5.0'])
+    assert process.wait() == 2
+    lines = process.stderr.strip().splitlines()
+    assert len(lines) == 1, lines
+    assert lines[0].startswith('error: rate must be a finite number > 0 and <= 100000 (Hz)')
