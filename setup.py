@@ -14,6 +14,7 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/models', glob('config/models/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
@@ -28,6 +29,7 @@ setup(
             'oscillator = sdof_ros.entry_points:oscillator',
             'diagnostics = sdof_ros.entry_points:diagnostics',
             'bringup = sdof_ros.entry_points:bringup',
+            'describe = sdof_ros.entry_points:describe',
         ],
     },
 )

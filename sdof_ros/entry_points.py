@@ -44,3 +44,8 @@ def diagnostics():
 def bringup():
     """Run oscillator and diagnostics in one process."""
     return _run('sdof_ros.bringup')
+
+
+def describe():
+    """Reduce a model file and explain the reduction."""
+    return _run('sdof_ros.describe')

@@ -48,6 +48,9 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   maximum=MAX_RATE_HZ),
     ParameterSpec('joint_name', 'sdof', 'Name of the joint in sdof/state (JointState.name)',
                   rule=non_empty, rule_text='not empty'),
+    ParameterSpec('model_file', '',
+                  'Model file (YAML) reduced to mass, stiffness and damping at start-up and '
+                  'each time this is set; a bare name finds an installed example; empty: none'),
 )
 
 DIAGNOSTICS_PARAMETERS = (

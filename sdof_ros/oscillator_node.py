@@ -19,9 +19,13 @@ import threading
 import time
 
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
+from sdof_ros.equivalent import load_model
+from sdof_ros.equivalent import ModelError
 from sdof_ros.integrator import ExactIntegrator
+from sdof_ros.model_files import resolve_model_path
 from sdof_ros.node_parameters import check_oscillator
 from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.node_parameters import system_from
@@ -50,7 +54,8 @@ class Oscillator(Node):
     def __init__(self, **kwargs):
         super().__init__('sdof_oscillator', **kwargs)
         self._lock = threading.Lock()
-        self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=check_oscillator,
+        self._pending_model = None
+        self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=self._check,
                                    on_change=self._on_parameters)
         values = self._gate.values
         self._force = 0.0
@@ -66,6 +71,8 @@ class Oscillator(Node):
         self._stop_event = threading.Event()
         self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
         self._overflow_reported = False
+        if self._pending_model is not None:
+            self._apply_model()
 
     def start(self):
         """Start stepping: the first message carries the initial condition at t_0."""
@@ -77,7 +84,37 @@ class Oscillator(Node):
         if self._thread.is_alive():
             self._thread.join()
 
+    def _check(self, values, names):
+        # A model file being set is read and reduced here, so that a bad one is rejected
+        # before anything changes, and its coefficients are checked like any other.
+        if 'model_file' in names and values['model_file']:
+            try:
+                model = load_model(resolve_model_path(values['model_file']))
+            except ModelError as error:
+                return str(error)
+            reason = check_oscillator({**values, 'mass': model.mass,
+                                       'stiffness': model.stiffness, 'damping': model.damping})
+            if reason is None:
+                self._pending_model = model
+            return reason
+        return check_oscillator(values)
+
+    def _apply_model(self):
+        # Through set_parameters, so /parameter_events tells the diagnostics node as well.
+        model, self._pending_model = self._pending_model, None
+        self.get_logger().info(
+            f'model {model.name!r}: m_eq = {model.mass:g} {model.units["mass"]}, k_eq = '
+            f'{model.stiffness:g} {model.units["stiffness"]}, c_eq = {model.damping:g} '
+            f'{model.units["damping"]}')
+        result = self.set_parameters_atomically([
+            Parameter('mass', value=model.mass), Parameter('stiffness', value=model.stiffness),
+            Parameter('damping', value=model.damping)])
+        if not result.successful:
+            self.get_logger().error(f'model coefficients rejected: {result.reason}')
+
     def _on_parameters(self, changed):
+        if self._pending_model is not None and 'model_file' in changed:
+            self._apply_model()
         values = self._gate.values
         with self._lock:
             if 'joint_name' in changed:

@@ -69,8 +69,9 @@ class ParameterGate:
     node : rclpy.node.Node
     specs : sequence of ParameterSpec
     check_all : callable, optional
-        Called with the full proposed {name: value}; returns a reason to reject, or None.
-        For rules that tie several parameters together.
+        Called with the full proposed {name: value} and the set of names being set (all of
+        them at start-up); returns a reason to reject, or None. For rules that tie several
+        parameters together.
     on_change : callable, optional
         Called with {name: value} of the specified parameters that changed, after they are set.
 
@@ -99,7 +100,7 @@ class ParameterGate:
             if reason is not None:
                 raise ParameterStartupError(reason)
             values[name] = value
-        reason = self._check_all(values) if self._check_all else None
+        reason = self._check_all(values, set(values)) if self._check_all else None
         if reason is not None:
             raise ParameterStartupError(reason)
         for name, spec in self._specs.items():
@@ -110,7 +111,7 @@ class ParameterGate:
     def _judge(self, proposed):
         reason = validate(self._specs.values(), proposed)
         if reason is None and self._check_all is not None:
-            reason = self._check_all({**self.values, **proposed})
+            reason = self._check_all({**self.values, **proposed}, set(proposed))
         return reason
 
     def _pre_set(self, parameters):

@@ -1,0 +1,41 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Find model files: a path as given, or an example installed in the package's share."""
+
+import os
+
+from ament_index_python.packages import get_package_share_directory
+from ament_index_python.packages import PackageNotFoundError
+
+MODELS_SUBDIRECTORY = os.path.join('config', 'models')
+
+
+def resolve_model_path(path):
+    """
+    Return the file a model_file value names.
+
+    A path that exists (absolute, or relative to the working directory) is taken as it is;
+    otherwise a bare name such as `lever.yaml` is looked up in share/sdof_ros/config/models.
+    A name found nowhere is returned unchanged, for the loader to report.
+    """
+    expanded = os.path.expanduser(path)
+    if os.path.exists(expanded) or os.path.isabs(expanded):
+        return expanded
+    try:
+        share = get_package_share_directory('sdof_ros')
+    except (PackageNotFoundError, ValueError):
+        return expanded
+    candidate = os.path.join(share, MODELS_SUBDIRECTORY, expanded)
+    return candidate if os.path.exists(candidate) else expanded
