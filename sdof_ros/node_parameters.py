@@ -48,6 +48,12 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   maximum=MAX_RATE_HZ),
     ParameterSpec('joint_name', 'sdof', 'Name of the joint in sdof/state (JointState.name)',
                   rule=non_empty, rule_text='not empty'),
+    ParameterSpec('force_timeout', 0.5,
+                  'A force on sdof/force is held until this long after its last message, then '
+                  'returns to zero; 0 holds it for ever', unit='s', minimum=0.0),
+    ParameterSpec('force_limit', 1e9,
+                  'Force or impulse messages larger than this in magnitude are dropped',
+                  unit='N or N*m (N*s for impulses)', minimum=0.0, exclusive_minimum=True),
     ParameterSpec('model_file', '',
                   'Model file (YAML) reduced to mass, stiffness and damping at start-up and '
                   'each time this is set; a bare name finds an installed example; empty: none'),

@@ -20,10 +20,13 @@ import time
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
 from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from sdof_ros.equivalent import load_model
 from sdof_ros.equivalent import ModelError
+from sdof_ros.force_input import force_rejection
+from sdof_ros.force_input import HeldForce
 from sdof_ros.integrator import ExactIntegrator
 from sdof_ros.model_files import resolve_model_path
 from sdof_ros.node_parameters import check_oscillator
@@ -35,10 +38,16 @@ from sdof_ros.ros_time import time_from_ns
 from sdof_ros.sim_clock import Pacer
 from sdof_ros.sim_clock import SimulationClock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
+from std_srvs.srv import Trigger
 
 STATE_TOPIC = 'sdof/state'
+FORCE_TOPIC = 'sdof/force'
+IMPULSE_TOPIC = 'sdof/impulse'
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
+PAUSED_POLL_PERIOD = 0.02  # s
 
 
 class Oscillator(Node):
@@ -46,9 +55,12 @@ class Oscillator(Node):
     Node sdof_oscillator: one exact step and one sdof/state message per period.
 
     A dedicated thread paces the steps against the monotonic clock (deadline k is start +
-    k/rate, so lateness never accumulates) and publishes; the executor serves parameters and
-    services on its own thread. A parameter change swaps the discretised model between two
-    steps, under a lock, keeping position and velocity.
+    k/rate, so lateness never accumulates) and publishes; the executor serves parameters,
+    services and the force subscriptions on its own thread. A parameter change swaps the
+    discretised model between two steps, under a lock, keeping position and velocity.
+
+    Message k carries the state at t_k and the force f_k in effect then; the step to t_k+1
+    holds f_k (zero-order hold), so the force a controller sends shows in the next message.
     """
 
     def __init__(self, **kwargs):
@@ -59,6 +71,9 @@ class Oscillator(Node):
                                    on_change=self._on_parameters)
         values = self._gate.values
         self._force = 0.0
+        self._held_force = HeldForce(values['force_timeout'])
+        self._pending_impulse = 0.0
+        self._paused = False
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
                                            values['initial_velocity'])
@@ -68,6 +83,13 @@ class Oscillator(Node):
         self._state_publisher = self.create_publisher(
             JointState, STATE_TOPIC, 10,
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        for topic, callback in ((FORCE_TOPIC, self._on_force),
+                                (IMPULSE_TOPIC, self._on_impulse)):
+            self.create_subscription(
+                Float64, topic, callback, QoSProfile(depth=10),
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self.create_service(Trigger, 'sdof/reset', self._on_reset)
+        self.create_service(SetBool, 'sdof/pause', self._on_pause)
         self._stop_event = threading.Event()
         self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
         self._overflow_reported = False
@@ -112,6 +134,44 @@ class Oscillator(Node):
         if not result.successful:
             self.get_logger().error(f'model coefficients rejected: {result.reason}')
 
+    def _screened(self, message, topic):
+        reason = force_rejection(message.data, self._gate.values['force_limit'])
+        if reason is not None:
+            self.get_logger().warning(f'dropped a message on {topic}: {reason}',
+                                      throttle_duration_sec=1.0)
+        return reason is None
+
+    def _on_force(self, message):
+        if self._screened(message, FORCE_TOPIC):
+            with self._lock:
+                self._held_force.receive(message.data, time.monotonic())
+
+    def _on_impulse(self, message):
+        if self._screened(message, IMPULSE_TOPIC):
+            with self._lock:
+                self._pending_impulse += message.data
+
+    def _on_reset(self, request, response):
+        values = self._gate.values
+        with self._lock:
+            self._integrator.reset(values['initial_position'], values['initial_velocity'])
+            self._pending_impulse = 0.0
+            self._overflow_reported = False
+        response.success = True
+        response.message = (f'reset to position {values["initial_position"]!r}, velocity '
+                            f'{values["initial_velocity"]!r}')
+        return response
+
+    def _on_pause(self, request, response):
+        with self._lock:
+            if self._paused and not request.data:
+                # Resume on a fresh deadline grid: the paused time is not caught up.
+                self._pacer.restart(self._sim_clock.period)
+            self._paused = bool(request.data)
+        response.success = True
+        response.message = 'paused' if request.data else 'running'
+        return response
+
     def _on_parameters(self, changed):
         if self._pending_model is not None and 'model_file' in changed:
             self._apply_model()
@@ -125,6 +185,18 @@ class Oscillator(Node):
             if 'rate' in changed:
                 self._sim_clock.set_rate(values['rate'])
                 self._pacer.restart(self._sim_clock.period)
+            self._held_force.timeout = values['force_timeout']
+
+    def _advance(self):
+        """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
+        self._integrator.step(self._force)
+        if self._pending_impulse:
+            # An impulse is a velocity jump I/m at the step boundary.
+            self._integrator.velocity += self._pending_impulse / self._integrator.system.mass
+            self._pending_impulse = 0.0
+        stamp_ns = self._sim_clock.advance()
+        self._force = self._held_force.value(time.monotonic())
+        self._publish(stamp_ns)
 
     def _run(self):
         try:
@@ -133,13 +205,13 @@ class Oscillator(Node):
                 self._publish(self._sim_clock.stamp_ns())
             while not self._stop_event.is_set():
                 with self._lock:
-                    due = self._pacer.due()
-                    if due:
-                        for _ in range(due):
-                            self._integrator.step(self._force)
-                            self._publish(self._sim_clock.advance())
-                        self._pacer.mark_done(due)
-                    wait = self._pacer.next_deadline() - time.monotonic()
+                    due = 0 if self._paused else self._pacer.due()
+                    for _ in range(due):
+                        self._advance()
+                    self._pacer.mark_done(due)
+                    # Paused: look again shortly rather than spin on a deadline that passed.
+                    wait = (PAUSED_POLL_PERIOD if self._paused
+                            else self._pacer.next_deadline() - time.monotonic())
                 if due > LATE_STEPS_WARNING:
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',

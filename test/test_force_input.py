@@ -1,0 +1,127 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Force and impulse from other nodes, reset and pause, through a real sdof_oscillator."""
+
+import math
+
+import pytest
+from sdof_ros.force_input import force_rejection
+from sdof_ros.force_input import HeldForce
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
+from std_srvs.srv import Trigger
+
+# Critically damped: m = 1, k = 100, c = 20 (omega_n = 10 rad/s, zeta = 1).
+M, K, C = 1.0, 100.0, 20.0
+RATE = 200.0
+
+
+def stamp_ns(message):
+    return message.header.stamp.sec * 10 ** 9 + message.header.stamp.nanosec
+
+
+def test_held_force_times_out_and_screening_rules():
+    held = HeldForce(timeout=0.5)
+    assert held.value(10.0) == 0.0
+    held.receive(3.0, now=10.0)
+    assert held.value(10.4) == 3.0
+    assert held.value(10.6) == 0.0
+    forever = HeldForce(timeout=0.0)
+    forever.receive(-2.0, now=0.0)
+    assert forever.value(1e6) == -2.0
+    assert force_rejection(1.0, 10.0) is None
+    assert 'not finite' in force_rejection(math.nan, 10.0)
+    assert 'exceeds force_limit' in force_rejection(-11.0, 10.0)
+
+
+@pytest.fixture
+def plant(launch, probe):
+    process = launch('oscillator', ros_arguments=[
+        '-p', f'mass:={M}', '-p', f'stiffness:={K}', '-p', f'damping:={C}',
+        '-p', 'initial_position:=0.0', '-p', 'initial_velocity:=0.0', '-p', f'rate:={RATE}',
+        '-p', 'force_timeout:=0.3'])
+    states = []
+    probe.node.create_subscription(JointState, '/sdof/state', states.append, 100)
+    force = probe.node.create_publisher(Float64, '/sdof/force', 10)
+    impulse = probe.node.create_publisher(Float64, '/sdof/impulse', 10)
+    assert probe.spin_until(lambda: states and force.get_subscription_count() > 0
+                            and impulse.get_subscription_count() > 0, 30.0), process.stderr
+    yield process, states, force, impulse
+    assert process.interrupt() == 0, process.stderr
+    assert 'Traceback' not in process.stderr
+
+
+def test_held_force_drives_the_exact_forced_response_then_times_out(plant, probe):
+    process, states, force, _ = plant
+    first = len(states)
+    force.publish(Float64(data=5.0))
+    assert probe.spin_until(lambda: any(s.effort[0] == 5.0 for s in states[first:]), 5.0)
+    # Keep sending, as a controller does, for about 0.6 s.
+    for _ in range(12):
+        force.publish(Float64(data=5.0))
+        probe.spin_for(0.05)
+    held = [s for s in states[first:] if s.effort[0] == 5.0]
+    # Over a run of messages with f = 5 N held, x - F/k follows the free critically damped
+    # response: y(t) = (y0 + (v0 + wn y0) t) exp(-wn t), wn = 10 rad/s.
+    start = held[0]
+    y0, v0 = start.position[0] - 5.0 / K, start.velocity[0]
+    for state in held[1:]:
+        t = (stamp_ns(state) - stamp_ns(start)) * 1e-9  # ints first: 1e9 s stamps lose ns
+        expected = 5.0 / K + (y0 + (v0 + 10.0 * y0) * t) * math.exp(-10.0 * t)
+        assert state.position[0] == pytest.approx(expected, abs=1e-12)
+    # With no more messages the force returns to zero after force_timeout = 0.3 s.
+    assert probe.spin_until(lambda: states[-1].effort[0] == 0.0, 2.0)
+
+
+def test_bad_force_messages_are_dropped_with_a_warning(plant, probe):
+    process, states, force, _ = plant
+    for value in (math.nan, math.inf, 1e12):
+        force.publish(Float64(data=value))
+    count = len(states)
+    assert probe.spin_until(lambda: len(states) > count + 20, 5.0)
+    assert all(s.effort[0] == 0.0 and math.isfinite(s.position[0]) for s in states)
+    assert 'dropped a message on sdof/force' in process.stderr
+
+
+def test_impulse_is_a_velocity_jump_of_i_over_m(plant, probe):
+    _, states, _, impulse = plant
+    impulse.publish(Float64(data=0.25))
+    assert probe.spin_until(lambda: any(s.velocity[0] != 0.0 for s in states), 5.0)
+    kicked = next(s for s in states if s.velocity[0] != 0.0)
+    # At rest at x = 0 before: the message at the kick has v = I/m and x = 0.
+    assert kicked.velocity[0] == 0.25 / M and kicked.position[0] == 0.0
+
+
+def test_reset_and_pause(plant, probe):
+    _, states, _, impulse = plant
+    impulse.publish(Float64(data=1.0))
+    assert probe.spin_until(lambda: any(s.velocity[0] != 0.0 for s in states), 5.0)
+    response = probe.call(Trigger, '/sdof/reset', Trigger.Request())
+    assert response.success
+    count = len(states)
+    assert probe.spin_until(lambda: len(states) > count + 3, 5.0)
+    assert states[-1].position[0] == 0.0 and states[-1].velocity[0] == 0.0
+
+    assert probe.call(SetBool, '/sdof/pause', SetBool.Request(data=True)).success
+    probe.spin_for(0.2)  # messages already in flight arrive
+    paused_at = len(states)
+    probe.spin_for(0.5)
+    assert len(states) == paused_at
+    assert probe.call(SetBool, '/sdof/pause', SetBool.Request(data=False)).success
+    assert probe.spin_until(lambda: len(states) > paused_at + 10, 5.0)
+    # The stamps stay on the grid across the pause: simulation time stood still.
+    stamps = [stamp_ns(s) for s in states]
+    assert {b - a for a, b in zip(stamps, stamps[1:])} == {5_000_000}
