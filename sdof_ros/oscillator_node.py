@@ -74,6 +74,7 @@ class Oscillator(Node):
         self._held_force = HeldForce(values['force_timeout'])
         self._pending_impulse = 0.0
         self._paused = False
+        self._reset_pending = False
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
                                            values['initial_velocity'])
@@ -155,6 +156,7 @@ class Oscillator(Node):
         values = self._gate.values
         with self._lock:
             self._integrator.reset(values['initial_position'], values['initial_velocity'])
+            self._reset_pending = True
             self._pending_impulse = 0.0
             self._overflow_reported = False
         response.success = True
@@ -189,7 +191,11 @@ class Oscillator(Node):
 
     def _advance(self):
         """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
-        self._integrator.step(self._force)
+        if self._reset_pending:
+            # The first stamp after a reset carries the initial condition itself.
+            self._reset_pending = False
+        else:
+            self._integrator.step(self._force)
         if self._pending_impulse:
             # An impulse is a velocity jump I/m at the step boundary.
             self._integrator.velocity += self._pending_impulse / self._integrator.system.mass

@@ -138,6 +138,12 @@ def test_standalone_regime_is_latched_for_late_subscribers(launch, probe):
     [result] = probe.set_parameters('/sdof_diagnostics', {'damping': 1})
     assert result.successful, result.reason
     assert probe.spin_until(lambda: watch.latest()['regime'] == 'underdamped', 2.0)
+    # zeta = 4.00004 / (2 sqrt(4)) = 1.00001: overdamped, until the tolerance takes it in.
+    [result] = probe.set_parameters('/sdof_diagnostics', {'damping': 4.00004})
+    assert probe.spin_until(lambda: watch.latest()['regime'] == 'overdamped', 2.0)
+    [result] = probe.set_parameters('/sdof_diagnostics', {'critical_damping_tolerance': 1e-4})
+    assert result.successful, result.reason
+    assert probe.spin_until(lambda: watch.latest()['regime'] == 'critically_damped', 2.0)
     [result] = probe.set_parameters('/sdof_diagnostics', {'target_node': 'other'})
     assert not result.successful and 'read-only' in result.reason
     assert diagnostics.interrupt() == 0

@@ -20,6 +20,7 @@ import time
 import pytest
 from rcl_interfaces.msg import ParameterType
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 MASS, STIFFNESS, DAMPING = 2.0, 50.0, 1.0
 RATE = 200.0
@@ -136,3 +137,26 @@ def test_bad_start_up_parameter_stops_with_one_line_reason(launch):
     lines = process.stderr.strip().splitlines()
     assert len(lines) == 1, lines
     assert lines[0].startswith('error: rate must be a finite number > 0 and <= 100000 (Hz)')
+
+
+def test_rate_change_and_reset_to_the_initial_condition(launch, probe):
+    process = launch('oscillator', ros_arguments=[
+        '-p', 'initial_position:=0.3', '-p', 'initial_velocity:=-0.2', '-p', 'rate:=100.0'])
+    recorder = StateRecorder(probe)
+    assert probe.spin_until(lambda: len(recorder.messages) >= 5, 30.0), process.stderr
+    [result] = probe.set_parameters('/sdof_oscillator', {'rate': 400})
+    assert result.successful, result.reason
+    count = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 40, 5.0)
+    stamps = [stamp_ns(m) for m in recorder.messages]
+    # 10 ms steps, then 2.5 ms steps from the stamp where the rate changed: one grid each.
+    assert {b - a for a, b in zip(stamps, stamps[1:])} == {10_000_000, 2_500_000}
+    assert stamps[-1] - stamps[-2] == 2_500_000
+
+    assert probe.call(Trigger, '/sdof/reset', Trigger.Request()).success
+    count = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 10, 5.0)
+    restarts = [m for m in recorder.messages[count - 5:]
+                if (m.position[0], m.velocity[0]) == (0.3, -0.2)]
+    assert len(restarts) == 1  # exactly the initial condition, at one stamp
+    assert process.interrupt() == 0
