@@ -47,6 +47,11 @@ def executable_path(name):
     return Path(sys.executable).parent / name
 
 
+def stamp_ns(message):
+    """Return a stamped message's header stamp in integer ns (floats lose ns at 1e9 s)."""
+    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
+
+
 class NodeProcess:
     """One package executable running in its own process, its output kept in files."""
 

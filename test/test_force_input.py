@@ -17,6 +17,7 @@
 import math
 
 import pytest
+from ros_harness import stamp_ns
 from sdof_ros.force_input import force_rejection
 from sdof_ros.force_input import HeldForce
 from sensor_msgs.msg import JointState
@@ -27,10 +28,6 @@ from std_srvs.srv import Trigger
 # Critically damped: m = 1, k = 100, c = 20 (omega_n = 10 rad/s, zeta = 1).
 M, K, C = 1.0, 100.0, 20.0
 RATE = 200.0
-
-
-def stamp_ns(message):
-    return message.header.stamp.sec * 10 ** 9 + message.header.stamp.nanosec
 
 
 def test_held_force_times_out_and_screening_rules():

@@ -19,6 +19,7 @@ import time
 
 import pytest
 from rcl_interfaces.msg import ParameterType
+from ros_harness import stamp_ns
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
@@ -36,10 +37,6 @@ def propagate(m, k, c, x0, v0, t):
     x = e * (x0 * cos + (v0 + sigma * x0) / wd * sin)
     v = e * (v0 * cos - (wd * x0 + sigma * (v0 + sigma * x0) / wd) * sin)
     return x, v
-
-
-def stamp_ns(message):
-    return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
 
 
 class StateRecorder:
