@@ -12,10 +12,14 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Exact discrete-time stepping of the SDOF system under a zero-order-hold force."""
+"""Exact discrete-time stepping of the SDOF system under its excitation."""
+
+import math
 
 import numpy as np
 from scipy.linalg import expm
+
+from sdof_ros.excitation import NO_EXCITATION
 
 
 def discretize(system, dt):
@@ -44,25 +48,41 @@ def discretize(system, dt):
     """
     if not dt > 0.0:
         raise ValueError(f'dt must be > 0 s, got {dt!r}')
-    augmented = np.zeros((3, 3))
-    augmented[:2, :2] = system.state_matrix() * dt
-    augmented[:2, 2:] = system.input_matrix() * dt
+    return _zoh(system.state_matrix(), system.input_matrix()[:, 0], dt)
+
+
+def _zoh(state_matrix, input_vector, tau):
+    n = state_matrix.shape[0]
+    augmented = np.zeros((n + 1, n + 1))
+    augmented[:n, :n] = state_matrix * tau
+    augmented[:n, n] = input_vector * tau
     transition = expm(augmented)
-    return transition[:2, :2], transition[:2, 2]
+    return transition[:n, :n], transition[:n, n]
 
 
 class ExactIntegrator:
     """
-    Advance (q, dq/dt) one step at a time with the exact transition.
+    Advance (q, dq/dt) exactly, driven by a built-in excitation and a held external force.
 
-    The coefficients are kept as plain floats: for a 2x2 system, scalar arithmetic costs less
-    than a numpy matrix product per step, and the step runs once per published message.
+    The excitation's harmonics are states of a linear exosystem (a cosine and a sine per
+    harmonic), augmented to the plant, so one matrix exponential per step advances both with
+    no discretisation error at any frequency. The external force passed to step() is held over
+    the step (zero-order hold). An event inside a step (the excitation switching on at its
+    start_time, or an impulse) splits the step at the event's instant.
+
+    Time is the excitation's clock, k * dt from the last reset (rebased when dt changes), never
+    a running sum.
     """
 
-    def __init__(self, system, dt, position=0.0, velocity=0.0):
-        self.position = float(position)
-        self.velocity = float(velocity)
+    def __init__(self, system, dt, position=0.0, velocity=0.0, excitation=NO_EXCITATION):
+        self._dt = None
+        self._system = system
+        self._excitation = excitation
+        self._time_origin = 0.0
+        self._steps = 0
+        self._state = np.zeros(2)
         self.set_system(system, dt)
+        self.reset(position, velocity)
 
     @property
     def system(self):
@@ -74,24 +94,128 @@ class ExactIntegrator:
         """Return the step in seconds."""
         return self._dt
 
+    @property
+    def excitation(self):
+        """Return the built-in excitation."""
+        return self._excitation
+
+    @property
+    def time(self):
+        """Return the excitation clock, in seconds since the last reset."""
+        return self._time_origin + self._steps * self._dt
+
+    @property
+    def position(self):
+        """Return q (m or rad)."""
+        return float(self._state[0])
+
+    @property
+    def velocity(self):
+        """Return dq/dt (m/s or rad/s)."""
+        return float(self._state[1])
+
     def set_system(self, system, dt=None):
-        """Change the system or the step; the current state is kept."""
-        if dt is None:
-            dt = self._dt
-        phi, gamma = discretize(system, dt)
-        (self._p00, self._p01), (self._p10, self._p11) = phi.tolist()
-        self._g0, self._g1 = gamma.tolist()
+        """Change the system or the step; position, velocity and time are kept."""
+        if dt is not None and dt != self._dt:
+            if not dt > 0.0:
+                raise ValueError(f'dt must be > 0 s, got {dt!r}')
+            if self._dt is not None:
+                self._time_origin, self._steps = self.time, 0
+            self._dt = dt
         self._system = system
-        self._dt = dt
+        self._build()
+
+    def set_excitation(self, excitation):
+        """Change the excitation; position, velocity and time are kept."""
+        self._excitation = excitation
+        self._build()
 
     def reset(self, position, velocity):
-        """Set the state."""
-        self.position = float(position)
-        self.velocity = float(velocity)
+        """Set the state and put the excitation time back to zero."""
+        self._time_origin, self._steps = 0.0, 0
+        self._state[0], self._state[1] = float(position), float(velocity)
+        self._switch_exosystem(self.time)
+        if self._started and self._excitation.start_time == 0.0:
+            for _ in self._excitation.impulse_times(-1.0, 0.0):
+                self.apply_impulse(self._excitation.impulse)
+
+    def apply_impulse(self, impulse):
+        """Jump the velocity by impulse / mass: an impulse (N*s or N*m*s) applied now."""
+        self._state[1] += impulse / self._system.mass
+
+    def excitation_force(self):
+        """Return the built-in excitation's force (N or N*m) in effect now."""
+        if not self._started:
+            return 0.0
+        return float(self._output @ self._state) + self._excitation.constant
 
     def step(self, force=0.0):
-        """Advance one step with the force (N or N*m) held over it; return (q, dq/dt)."""
-        q, v = self.position, self.velocity
-        self.position = self._p00 * q + self._p01 * v + self._g0 * force
-        self.velocity = self._p10 * q + self._p11 * v + self._g1 * force
+        """Advance one step with the external force (N or N*m) held; return (q, dq/dt)."""
+        excitation = self._excitation
+        if excitation.kind != 'impulse' and (self._started or excitation.kind == 'none'):
+            # No event can fall inside this step: the common case, kept short.
+            self._state = self._phi @ self._state + self._gamma * self._input(force)
+            self._steps += 1
+            return self.position, self.velocity
+        start, end = self.time, self._time_origin + (self._steps + 1) * self._dt
+        impulses = set(excitation.impulse_times(start, end))
+        events = set(impulses)
+        starts = start < excitation.start_time <= end
+        if not self._started and excitation.kind != 'none' and starts:
+            events.add(excitation.start_time)
+        cursor = start
+        for instant in sorted(events):
+            self._advance(instant - cursor, force)
+            cursor = instant
+            if not self._started and instant == excitation.start_time:
+                self._switch_exosystem(instant)
+            if instant in impulses:
+                self.apply_impulse(excitation.impulse)
+        if cursor == start:
+            self._state = self._phi @ self._state + self._gamma * self._input(force)
+        else:
+            self._advance(end - cursor, force)
+        self._steps += 1
         return self.position, self.velocity
+
+    def _input(self, force):
+        return force + (self._excitation.constant if self._started else 0.0)
+
+    def _advance(self, tau, force):
+        if tau > 0.0:
+            phi, gamma = _zoh(self._matrix, self._input_vector, tau)
+            self._state = phi @ self._state + gamma * self._input(force)
+
+    def _build(self):
+        """Build the augmented exosystem matrices and their one-step transition."""
+        system, excitation = self._system, self._excitation
+        terms = excitation.fourier_terms()
+        size = 2 + 2 * len(terms)
+        matrix = np.zeros((size, size))
+        matrix[:2, :2] = system.state_matrix()
+        output = np.zeros(size)
+        for index, (harmonic, cosine, sine) in enumerate(terms):
+            c, s = 2 + 2 * index, 3 + 2 * index
+            rate = harmonic * excitation.angular_frequency
+            matrix[c, s], matrix[s, c] = -rate, rate   # d cos/dt = -w sin, d sin/dt = w cos
+            output[c], output[s] = cosine, sine
+        matrix[1, :] += output / system.mass           # the force drives the acceleration
+        input_vector = np.zeros(size)
+        input_vector[1] = 1.0 / system.mass
+        state = np.zeros(size)
+        state[:2] = self._state[:2]
+        self._matrix, self._input_vector, self._output = matrix, input_vector, output
+        self._terms = terms
+        self._state = state
+        self._phi, self._gamma = _zoh(matrix, input_vector, self._dt)
+        self._switch_exosystem(self.time)
+
+    def _switch_exosystem(self, t):
+        """Set the exosystem states to their closed form at time t (zero before the start)."""
+        excitation = self._excitation
+        self._started = excitation.kind != 'none' and t >= excitation.start_time
+        theta = excitation.angular_frequency * (t - excitation.start_time) + excitation.phase
+        for index, (harmonic, _, _) in enumerate(self._terms):
+            on = self._started
+            self._state[2 + 2 * index] = math.cos(harmonic * theta) if on else 0.0
+            self._state[3 + 2 * index] = math.sin(harmonic * theta) if on else 0.0

@@ -16,6 +16,9 @@
 
 import numpy as np
 
+from sdof_ros.excitation import Excitation
+from sdof_ros.excitation import EXCITATION_TYPES
+from sdof_ros.excitation import WAVEFORMS
 from sdof_ros.integrator import discretize
 from sdof_ros.parameters import node_name_or_empty
 from sdof_ros.parameters import non_empty
@@ -24,6 +27,16 @@ from sdof_ros.regime import DEFAULT_CRITICAL_TOLERANCE
 from sdof_ros.system import SdofSystem
 
 MAX_RATE_HZ = 100000.0
+MAX_HARMONICS = 100
+
+
+def _at_most_max_harmonics(values):
+    return None if len(values) <= MAX_HARMONICS else f'more than {MAX_HARMONICS} terms'
+
+
+def _one_of(choices):
+    return lambda value: None if value in choices else f'not one of {", ".join(choices)}'
+
 
 _COEFFICIENTS = (
     ParameterSpec('mass', 1.0, 'Equivalent mass, or moment of inertia for an angular coordinate',
@@ -54,6 +67,35 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
     ParameterSpec('force_limit', 1e9,
                   'Force or impulse messages larger than this in magnitude are dropped',
                   unit='N or N*m (N*s for impulses)', minimum=0.0, exclusive_minimum=True),
+    ParameterSpec('excitation.type', 'none', 'Built-in excitation',
+                  rule=_one_of(EXCITATION_TYPES),
+                  rule_text='one of ' + ', '.join(EXCITATION_TYPES)),
+    ParameterSpec('excitation.amplitude', 0.0,
+                  'Amplitude of the constant, harmonic or periodic force',
+                  unit='N or N*m'),
+    ParameterSpec('excitation.frequency', 1.0, 'Fundamental frequency of harmonic and periodic '
+                  'forces', unit='Hz', minimum=0.0, maximum=MAX_RATE_HZ),
+    ParameterSpec('excitation.phase', 0.0, 'Phase of the fundamental at start_time', unit='rad'),
+    ParameterSpec('excitation.offset', 0.0, 'Constant force added from start_time',
+                  unit='N or N*m'),
+    ParameterSpec('excitation.start_time', 0.0,
+                  'Simulation time (since start or reset) at which the excitation begins',
+                  unit='s', minimum=0.0),
+    ParameterSpec('excitation.waveform', 'square', 'Periodic waveform',
+                  rule=_one_of(WAVEFORMS), rule_text='one of ' + ', '.join(WAVEFORMS)),
+    ParameterSpec('excitation.harmonics', 5, 'Non-zero Fourier terms of the periodic waveform',
+                  minimum=1, maximum=MAX_HARMONICS),
+    ParameterSpec('excitation.fourier_cosine', [0.0],
+                  'Explicit cosine coefficients a_1, a_2, ... of a periodic force; used instead '
+                  'of the waveform when any a_n or b_n is non-zero', unit='N or N*m',
+                  rule=_at_most_max_harmonics, rule_text=f'at most {MAX_HARMONICS} terms'),
+    ParameterSpec('excitation.fourier_sine', [0.0],
+                  'Explicit sine coefficients b_1, b_2, ... of a periodic force', unit='N or N*m',
+                  rule=_at_most_max_harmonics, rule_text=f'at most {MAX_HARMONICS} terms'),
+    ParameterSpec('excitation.impulse', 0.0, 'Impulse of an impulse excitation',
+                  unit='N*s or N*m*s'),
+    ParameterSpec('excitation.period', 0.0,
+                  'Repeat period of the impulse; 0 applies it once', unit='s', minimum=0.0),
     ParameterSpec('model_file', '',
                   'Model file (YAML) reduced to mass, stiffness and damping at start-up and '
                   'each time this is set; a bare name finds an installed example; empty: none'),
@@ -79,6 +121,18 @@ def system_from(values):
     return SdofSystem(values['mass'], values['stiffness'], values['damping'])
 
 
+def excitation_from(values):
+    """Return the Excitation named by the excitation.* parameters; ValueError if unusable."""
+    return Excitation(
+        kind=values['excitation.type'], amplitude=values['excitation.amplitude'],
+        frequency=values['excitation.frequency'], phase=values['excitation.phase'],
+        offset=values['excitation.offset'], start_time=values['excitation.start_time'],
+        waveform=values['excitation.waveform'], harmonics=values['excitation.harmonics'],
+        fourier_cosine=tuple(values['excitation.fourier_cosine']),
+        fourier_sine=tuple(values['excitation.fourier_sine']),
+        impulse=values['excitation.impulse'], period=values['excitation.period'])
+
+
 def check_oscillator(values):
     """
     Return why a full oscillator parameter set cannot run, or None.
@@ -86,6 +140,10 @@ def check_oscillator(values):
     Each value may be legal alone while the set is not: a huge stiffness over a tiny mass at a
     low rate overflows the transition matrix, which would turn the state into NaN.
     """
+    try:
+        excitation_from(values)
+    except ValueError as error:
+        return f'excitation: {error}'
     system = system_from(values)
     phi, gamma = discretize(system, 1.0 / values['rate'])
     if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):

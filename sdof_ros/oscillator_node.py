@@ -30,6 +30,7 @@ from sdof_ros.force_input import HeldForce
 from sdof_ros.integrator import ExactIntegrator
 from sdof_ros.model_files import resolve_model_path
 from sdof_ros.node_parameters import check_oscillator
+from sdof_ros.node_parameters import excitation_from
 from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.node_parameters import system_from
 from sdof_ros.ros_parameters import ParameterGate
@@ -70,14 +71,14 @@ class Oscillator(Node):
         self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=self._check,
                                    on_change=self._on_parameters)
         values = self._gate.values
-        self._force = 0.0
+        self._topic_force = 0.0  # the held sdof/force value in effect at the current stamp
         self._held_force = HeldForce(values['force_timeout'])
         self._pending_impulse = 0.0
         self._paused = False
         self._reset_pending = False
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
-                                           values['initial_velocity'])
+                                           values['initial_velocity'], excitation_from(values))
         self._sim_clock = SimulationClock(self.get_clock().now().nanoseconds, values['rate'])
         self._pacer = Pacer(self._sim_clock.period)
         self._message = JointState(name=[values['joint_name']])
@@ -184,6 +185,8 @@ class Oscillator(Node):
             if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
                 self._integrator.set_system(system_from(values), 1.0 / values['rate'])
                 self._overflow_reported = False
+            if any(name.startswith('excitation.') for name in changed):
+                self._integrator.set_excitation(excitation_from(values))
             if 'rate' in changed:
                 self._sim_clock.set_rate(values['rate'])
                 self._pacer.restart(self._sim_clock.period)
@@ -195,13 +198,13 @@ class Oscillator(Node):
             # The first stamp after a reset carries the initial condition itself.
             self._reset_pending = False
         else:
-            self._integrator.step(self._force)
+            self._integrator.step(self._topic_force)
         if self._pending_impulse:
             # An impulse is a velocity jump I/m at the step boundary.
-            self._integrator.velocity += self._pending_impulse / self._integrator.system.mass
+            self._integrator.apply_impulse(self._pending_impulse)
             self._pending_impulse = 0.0
         stamp_ns = self._sim_clock.advance()
-        self._force = self._held_force.value(time.monotonic())
+        self._topic_force = self._held_force.value(time.monotonic())
         self._publish(stamp_ns)
 
     def _run(self):
@@ -234,7 +237,8 @@ class Oscillator(Node):
         position, velocity = self._integrator.position, self._integrator.velocity
         message.position = [position]
         message.velocity = [velocity]
-        message.effort = [self._force]
+        # The total external force at this stamp: excitation plus the held topic force.
+        message.effort = [self._integrator.excitation_force() + self._topic_force]
         self._state_publisher.publish(message)
         if not self._overflow_reported and not (math.isfinite(position)
                                                 and math.isfinite(velocity)):

@@ -20,6 +20,7 @@ parameters with ParameterDescriptors, and every value reaching a node passes
 ParameterSpec.check first, so the rules and their messages live in one place.
 """
 
+import array
 from dataclasses import dataclass
 import math
 from typing import Callable, Optional
@@ -61,7 +62,8 @@ class ParameterSpec:
                 bounds.append(f'<= {self.maximum:g}')
             text = noun + (' ' + ' and '.join(bounds) if bounds else '')
         else:
-            text = {bool: 'true or false', str: 'a string'}[self.kind]
+            text = {bool: 'true or false', str: 'a string',
+                    list: 'a list of finite numbers'}[self.kind]
         if self.rule_text:
             text += ', ' + self.rule_text
         return text + (f' ({self.unit})' if self.unit else '')
@@ -72,6 +74,9 @@ class ParameterSpec:
             as_float = float(value)
             if as_float == value:
                 return as_float
+        if self.kind is list and isinstance(value, (list, tuple, array.array)):
+            if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                return [float(v) for v in value]
         return value
 
     def check(self, value):
@@ -88,6 +93,9 @@ class ParameterSpec:
             return f'wrong type {type(value).__name__}, expected {self.kind.__name__}'
         if self.kind is float and not math.isfinite(value):
             return 'not finite'
+        if self.kind is list and not all(
+                isinstance(v, float) and math.isfinite(v) for v in value):
+            return 'an element is not a finite number'
         if self.minimum is not None:
             if value < self.minimum or (self.exclusive_minimum and value == self.minimum):
                 return 'below the minimum'
