@@ -61,6 +61,13 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   maximum=MAX_RATE_HZ),
     ParameterSpec('joint_name', 'sdof', 'Name of the joint in sdof/state (JointState.name)',
                   rule=non_empty, rule_text='not empty'),
+    ParameterSpec('real_time_factor', 1.0,
+                  'Simulated seconds per wall-clock second: 1 paces to the wall clock, N runs N '
+                  'times faster, 0 runs as fast as the machine allows', minimum=0.0,
+                  maximum=1000.0),
+    ParameterSpec('publish_clock', False,
+                  'Publish rosgraph_msgs/Clock on /clock every step (simulation time from 0), '
+                  'for nodes started with use_sim_time, as Gazebo does'),
     ParameterSpec('force_timeout', 0.5,
                   'A force on sdof/force is held until this long after its last message, then '
                   'returns to zero; 0 holds it for ever', unit='s', minimum=0.0),

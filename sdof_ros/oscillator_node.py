@@ -18,10 +18,14 @@ import math
 import threading
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import KeyValue
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rclpy.qos_overriding_options import QoSOverridingOptions
+from rosgraph_msgs.msg import Clock
 
 from sdof_ros.equivalent import load_model
 from sdof_ros.equivalent import ModelError
@@ -49,6 +53,14 @@ IMPULSE_TOPIC = 'sdof/impulse'
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
 PAUSED_POLL_PERIOD = 0.02  # s
+# The lock is released between batches, so parameters and services are served even when the
+# loop runs flat out (real_time_factor 0) or is catching up.
+MAX_STEPS_PER_BATCH = 1000
+# A backlog deeper than this much wall time is dropped: the simulation then runs slower than
+# the wall clock (stamps stay uniform), which is logged and reported as WARN on /diagnostics.
+MAX_LAG = 1.0  # s
+TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
+BEHIND_RATIO = 0.98  # an achieved step rate below this share of the target is reported
 
 
 class Oscillator(Node):
@@ -79,7 +91,10 @@ class Oscillator(Node):
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
                                            values['initial_velocity'], excitation_from(values))
-        self._sim_clock = SimulationClock(self.get_clock().now().nanoseconds, values['rate'])
+        # With /clock published the simulation owns time and starts it at 0, as Gazebo does.
+        start_ns = 0 if values['publish_clock'] else self.get_clock().now().nanoseconds
+        self._sim_clock = SimulationClock(start_ns, values['rate'])
+        self._real_time_factor = values['real_time_factor']
         self._pacer = Pacer(self._sim_clock.period)
         self._message = JointState(name=[values['joint_name']])
         self._state_publisher = self.create_publisher(
@@ -90,9 +105,19 @@ class Oscillator(Node):
             self.create_subscription(
                 Float64, topic, callback, QoSProfile(depth=10),
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._clock_publisher = None
+        if values['publish_clock']:
+            self._clock_publisher = self.create_publisher(Clock, '/clock', 10)
+        self._diagnostics_publisher = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._steps_done = 0
+        self._slipped_steps = 0
+        self._timing_window = (time.monotonic(), 0, 0)
+        self.create_timer(TIMING_PERIOD, self._publish_timing)
         self.create_service(Trigger, 'sdof/reset', self._on_reset)
         self.create_service(SetBool, 'sdof/pause', self._on_pause)
         self._stop_event = threading.Event()
+        # Set whenever the pacing changes, so a thread asleep until an old deadline wakes.
+        self._wake = threading.Event()
         self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
         self._overflow_reported = False
         if self._pending_model is not None:
@@ -105,6 +130,7 @@ class Oscillator(Node):
     def stop(self):
         """Stop stepping and wait for the stepping thread."""
         self._stop_event.set()
+        self._wake.set()
         if self._thread.is_alive():
             self._thread.join()
 
@@ -169,7 +195,7 @@ class Oscillator(Node):
         with self._lock:
             if self._paused and not request.data:
                 # Resume on a fresh deadline grid: the paused time is not caught up.
-                self._pacer.restart(self._sim_clock.period)
+                self._restart_pacing()
             self._paused = bool(request.data)
         response.success = True
         response.message = 'paused' if request.data else 'running'
@@ -189,8 +215,81 @@ class Oscillator(Node):
                 self._integrator.set_excitation(excitation_from(values))
             if 'rate' in changed:
                 self._sim_clock.set_rate(values['rate'])
-                self._pacer.restart(self._sim_clock.period)
+            if changed.keys() & {'rate', 'real_time_factor'}:
+                self._restart_pacing()
+            if values['publish_clock'] and self._clock_publisher is None:
+                self._clock_publisher = self.create_publisher(Clock, '/clock', 10)
             self._held_force.timeout = values['force_timeout']
+
+    def _restart_pacing(self):
+        # Called with the lock held; the stepping thread reads the factor only under it.
+        self._real_time_factor = self._gate.values['real_time_factor']
+        if self._real_time_factor > 0.0:
+            self._pacer.restart(self._sim_clock.period / self._real_time_factor)
+        self._timing_window = (time.monotonic(), self._steps_done, self._slipped_steps)
+        self._wake.set()
+
+    def _due_steps(self):
+        """Return how many steps to run now, dropping a backlog deeper than MAX_LAG."""
+        if self._paused:
+            return 0
+        if self._real_time_factor == 0.0:
+            return MAX_STEPS_PER_BATCH
+        due = self._pacer.due()
+        backlog_limit = max(MAX_STEPS_PER_BATCH, int(MAX_LAG / self._pacer.period))
+        if due > backlog_limit:
+            dropped = due - MAX_STEPS_PER_BATCH
+            self._pacer.mark_done(dropped)
+            self._slipped_steps += dropped
+            self.get_logger().warning(
+                f'cannot keep {self._sim_clock.rate_hz:g} Hz at real_time_factor '
+                f'{self._real_time_factor:g}: the simulation fell '
+                f'{dropped * self._pacer.period:.3f} s behind the wall clock',
+                throttle_duration_sec=5.0)
+            due = MAX_STEPS_PER_BATCH
+        return min(due, MAX_STEPS_PER_BATCH)
+
+    def _wait_time(self):
+        if self._paused:
+            return PAUSED_POLL_PERIOD
+        if self._real_time_factor == 0.0:
+            return 0.0
+        return self._pacer.next_deadline() - time.monotonic()
+
+    def _publish_timing(self):
+        """Report on /diagnostics the step rate achieved over the last window."""
+        values = self._gate.values
+        now = time.monotonic()
+        with self._lock:
+            steps, slipped, paused = self._steps_done, self._slipped_steps, self._paused
+        since, steps_before, slipped_before = self._timing_window
+        self._timing_window = (now, steps, slipped)
+        achieved = (steps - steps_before) / (now - since) if now > since else 0.0
+        target = values['rate'] * values['real_time_factor']
+        status = DiagnosticStatus(name=f'{self.get_name()}: timing',
+                                  hardware_id=self.get_fully_qualified_name())
+        behind = target > 0.0 and not paused and (
+            slipped > slipped_before or achieved < BEHIND_RATIO * target)
+        if paused:
+            status.message = 'paused'
+        elif behind:
+            status.level = DiagnosticStatus.WARN
+            status.message = (f'falling behind: {achieved:.1f} steps/s of {target:g} '
+                              f'({values["rate"]:g} Hz x real_time_factor '
+                              f'{values["real_time_factor"]:g})')
+        else:
+            status.message = f'{achieved:.1f} steps/s'
+        status.values = [
+            KeyValue(key='rate', value=repr(float(values['rate']))),
+            KeyValue(key='real_time_factor', value=repr(float(values['real_time_factor']))),
+            KeyValue(key='achieved_rate', value=repr(achieved)),
+            KeyValue(key='achieved_real_time_factor',
+                     value=repr(achieved / values['rate'])),
+            KeyValue(key='slipped_steps', value=str(slipped)),
+        ]
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self.get_clock().now().to_msg()
+        self._diagnostics_publisher.publish(array)
 
     def _advance(self):
         """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
@@ -204,29 +303,32 @@ class Oscillator(Node):
             self._integrator.apply_impulse(self._pending_impulse)
             self._pending_impulse = 0.0
         stamp_ns = self._sim_clock.advance()
+        self._steps_done += 1
         self._topic_force = self._held_force.value(time.monotonic())
         self._publish(stamp_ns)
 
     def _run(self):
         try:
             with self._lock:
-                self._pacer.restart(self._sim_clock.period)
+                self._restart_pacing()
                 self._publish(self._sim_clock.stamp_ns())
             while not self._stop_event.is_set():
                 with self._lock:
-                    due = 0 if self._paused else self._pacer.due()
+                    due = self._due_steps()
                     for _ in range(due):
                         self._advance()
                     self._pacer.mark_done(due)
-                    # Paused: look again shortly rather than spin on a deadline that passed.
-                    wait = (PAUSED_POLL_PERIOD if self._paused
-                            else self._pacer.next_deadline() - time.monotonic())
-                if due > LATE_STEPS_WARNING:
+                    wait = self._wait_time()
+                    flat_out = self._real_time_factor == 0.0
+                if due > LATE_STEPS_WARNING and not flat_out:
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
                         throttle_duration_sec=5.0)
                 if wait > 0.0:
-                    self._stop_event.wait(wait)
+                    self._wake.wait(wait)
+                    self._wake.clear()
+                else:
+                    time.sleep(0)  # running flat out: let the executor thread have the GIL
         except Exception:  # noqa: B902 - the context may be shut down under us on Ctrl-C
             if not self._stop_event.is_set() and self.context.ok():
                 raise
@@ -240,6 +342,8 @@ class Oscillator(Node):
         # The total external force at this stamp: excitation plus the held topic force.
         message.effort = [self._integrator.excitation_force() + self._topic_force]
         self._state_publisher.publish(message)
+        if self._clock_publisher is not None and self._gate.values['publish_clock']:
+            self._clock_publisher.publish(Clock(clock=message.header.stamp))
         if not self._overflow_reported and not (math.isfinite(position)
                                                 and math.isfinite(velocity)):
             self._overflow_reported = True

@@ -86,6 +86,11 @@ class Pacer:
         self._now = now
         self.restart(period)
 
+    @property
+    def period(self):
+        """Return the wall-clock period between deadlines, in seconds."""
+        return self._period
+
     def restart(self, period):
         """Start counting deadlines from now with a (new) period in seconds."""
         if not period > 0.0:

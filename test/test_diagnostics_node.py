@@ -44,7 +44,8 @@ class DiagnosticsWatch:
 
     def _on_array(self, array):
         for status in array.status:
-            if status.hardware_id == self.hardware_id:
+            # The oscillator reports its timing under the same hardware_id, another name.
+            if status.hardware_id == self.hardware_id and status.name.startswith('sdof: '):
                 self.statuses.append((time.monotonic(), status))
 
     def _on_regime(self, message):

@@ -35,7 +35,8 @@ def test_harmonic_excitation_through_the_node(launch, probe):
         '-p', f'excitation.frequency:={FREQUENCY}', '-p', f'excitation.phase:={PHASE}'])
     states = []
     probe.node.create_subscription(JointState, '/sdof/state', states.append, 100)
-    assert probe.spin_until(lambda: states, 30.0), process.stderr
+    # Well past the start, so the only message at (X0, V0) from here on is the reset one.
+    assert probe.spin_until(lambda: len(states) >= 20, 30.0), process.stderr
     # Reset: excitation time 0 falls on a known message, the one carrying (X0, V0).
     assert probe.call(Trigger, '/sdof/reset', Trigger.Request()).success
     count = len(states)
