@@ -30,6 +30,7 @@ setup(
             'diagnostics = sdof_ros.entry_points:diagnostics',
             'bringup = sdof_ros.entry_points:bringup',
             'describe = sdof_ros.entry_points:describe',
+            'simulate = sdof_ros.entry_points:simulate',
         ],
     },
 )

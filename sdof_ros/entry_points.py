@@ -49,3 +49,8 @@ def bringup():
 def describe():
     """Reduce a model file and explain the reduction."""
     return _run('sdof_ros.describe')
+
+
+def simulate():
+    """Simulate offline and write CSV or a rosbag2."""
+    return _run('sdof_ros.simulate')

@@ -51,6 +51,17 @@ def discretize(system, dt):
     return _zoh(system.state_matrix(), system.input_matrix()[:, 0], dt)
 
 
+def _quadratic_integral(matrix, weight, tau):
+    """Return the integral over [0, tau] of expm(M^T s) W expm(M s) ds (Van Loan, 1978)."""
+    n = matrix.shape[0]
+    block = np.zeros((2 * n, 2 * n))
+    block[:n, :n] = -matrix.T
+    block[:n, n:] = weight
+    block[n:, n:] = matrix
+    exponential = expm(block * tau)
+    return exponential[n:, n:].T @ exponential[:n, n:]
+
+
 def _zoh(state_matrix, input_vector, tau):
     n = state_matrix.shape[0]
     augmented = np.zeros((n + 1, n + 1))
@@ -72,9 +83,17 @@ class ExactIntegrator:
 
     Time is the excitation's clock, k * dt from the last reset (rebased when dt changes), never
     a running sum.
+
+    With track_energy, the energy dissipated by the damper and the work done by the external
+    forces are integrated exactly too: over a step both are quadratic forms of the state and the
+    held force, whose matrices come from one more matrix exponential (Van Loan).
     """
 
-    def __init__(self, system, dt, position=0.0, velocity=0.0, excitation=NO_EXCITATION):
+    def __init__(self, system, dt, position=0.0, velocity=0.0, excitation=NO_EXCITATION,
+                 track_energy=False):
+        self._track_energy = track_energy
+        self.dissipated_energy = 0.0
+        self.input_work = 0.0
         self._dt = None
         self._system = system
         self._excitation = excitation
@@ -133,6 +152,7 @@ class ExactIntegrator:
     def reset(self, position, velocity):
         """Set the state and put the excitation time back to zero."""
         self._time_origin, self._steps = 0.0, 0
+        self.dissipated_energy = self.input_work = 0.0
         self._state[0], self._state[1] = float(position), float(velocity)
         self._switch_exosystem(self.time)
         if self._started and self._excitation.start_time == 0.0:
@@ -141,7 +161,10 @@ class ExactIntegrator:
 
     def apply_impulse(self, impulse):
         """Jump the velocity by impulse / mass: an impulse (N*s or N*m*s) applied now."""
+        before = self._state[1]
         self._state[1] += impulse / self._system.mass
+        # Work of an impulse: impulse times the mean of the velocities before and after.
+        self.input_work += impulse * 0.5 * (before + self._state[1])
 
     def excitation_force(self):
         """Return the built-in excitation's force (N or N*m) in effect now."""
@@ -154,6 +177,8 @@ class ExactIntegrator:
         excitation = self._excitation
         if excitation.kind != 'impulse' and (self._started or excitation.kind == 'none'):
             # No event can fall inside this step: the common case, kept short.
+            if self._track_energy:
+                self._account(self._energy_forms, force)
             self._state = self._phi @ self._state + self._gamma * self._input(force)
             self._steps += 1
             return self.position, self.velocity
@@ -172,6 +197,8 @@ class ExactIntegrator:
             if instant in impulses:
                 self.apply_impulse(excitation.impulse)
         if cursor == start:
+            if self._track_energy:
+                self._account(self._energy_forms, force)
             self._state = self._phi @ self._state + self._gamma * self._input(force)
         else:
             self._advance(end - cursor, force)
@@ -183,6 +210,8 @@ class ExactIntegrator:
 
     def _advance(self, tau, force):
         if tau > 0.0:
+            if self._track_energy:
+                self._account(self._energy_matrices(tau), force)
             phi, gamma = _zoh(self._matrix, self._input_vector, tau)
             self._state = phi @ self._state + gamma * self._input(force)
 
@@ -208,7 +237,29 @@ class ExactIntegrator:
         self._terms = terms
         self._state = state
         self._phi, self._gamma = _zoh(matrix, input_vector, self._dt)
+        if self._track_energy:
+            self._energy_forms = self._energy_matrices(self._dt)
         self._switch_exosystem(self.time)
+
+    def _energy_matrices(self, tau):
+        """Return the quadratic forms of (state, u) giving dissipation and work over tau."""
+        size = self._matrix.shape[0]
+        with_input = np.zeros((size + 1, size + 1))   # u is a constant state over the step
+        with_input[:size, :size] = self._matrix
+        with_input[:size, size] = self._input_vector
+        velocity = np.zeros(size + 1)
+        velocity[1] = 1.0
+        force = np.append(self._output, 1.0)          # f = H w + u
+        dissipation = self._system.damping * np.outer(velocity, velocity)
+        power = 0.5 * (np.outer(force, velocity) + np.outer(velocity, force))
+        return (_quadratic_integral(with_input, dissipation, tau),
+                _quadratic_integral(with_input, power, tau))
+
+    def _account(self, forms, force):
+        z = np.append(self._state, self._input(force))
+        dissipation, work = forms
+        self.dissipated_energy += float(z @ dissipation @ z)
+        self.input_work += float(z @ work @ z)
 
     def _switch_exosystem(self, t):
         """Set the exosystem states to their closed form at time t (zero before the start)."""

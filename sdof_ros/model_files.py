@@ -15,6 +15,7 @@
 """Find model files: a path as given, or an example installed in the package's share."""
 
 import os
+import sys
 
 from ament_index_python.packages import get_package_share_directory
 from ament_index_python.packages import PackageNotFoundError
@@ -33,9 +34,21 @@ def resolve_model_path(path):
     expanded = os.path.expanduser(path)
     if os.path.exists(expanded) or os.path.isabs(expanded):
         return expanded
-    try:
-        share = get_package_share_directory('sdof_ros')
-    except (PackageNotFoundError, ValueError):
+    share = _share_directory()
+    if share is None:
         return expanded
     candidate = os.path.join(share, MODELS_SUBDIRECTORY, expanded)
     return candidate if os.path.exists(candidate) else expanded
+
+
+def _share_directory():
+    """Return share/sdof_ros from the ament index, or beside this interpreter if none is set."""
+    if os.environ.get('AMENT_PREFIX_PATH'):
+        try:
+            return get_package_share_directory('sdof_ros')
+        except (PackageNotFoundError, ValueError):
+            return None
+    # A pip install into a virtual environment puts the share files under its prefix, and the
+    # ROS PyPI wheels set no AMENT_PREFIX_PATH.
+    candidate = os.path.join(sys.prefix, 'share', 'sdof_ros')
+    return candidate if os.path.isdir(candidate) else None

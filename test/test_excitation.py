@@ -192,3 +192,26 @@ def test_changing_the_excitation_keeps_state_and_time():
 def test_bad_excitations_are_refused(arguments, message):
     with pytest.raises(ValueError, match=message):
         Excitation(**arguments)
+
+
+@pytest.mark.parametrize('excitation', [
+    Excitation('harmonic', amplitude=2.0, frequency=1.3, phase=0.4, start_time=0.0123),
+    Excitation('periodic', amplitude=1.0, frequency=0.7, waveform='square', harmonics=4,
+               offset=0.3),
+    Excitation('impulse', impulse=0.2, start_time=0.0105, period=0.77, offset=-0.5),
+], ids=['harmonic', 'periodic', 'impulse'])
+def test_energy_balances(excitation):
+    # Kinetic + potential + dissipated - input work = the initial energy, at every step.
+    m, k, c = 2.0, 80.0, 0.6
+    integrator = ExactIntegrator(SdofSystem(m, k, c), 1e-3, X0, V0, excitation,
+                                 track_energy=True)
+    initial = 0.5 * m * V0 ** 2 + 0.5 * k * X0 ** 2
+    worst = 0.0
+    for _ in range(20000):
+        q, v = integrator.step(force=0.1)
+        stored = 0.5 * m * v * v + 0.5 * k * q * q
+        balance = stored + integrator.dissipated_energy - integrator.input_work
+        worst = max(worst, abs(balance - initial))
+    scale = max(initial, integrator.dissipated_energy, abs(integrator.input_work))
+    assert worst <= 1e-9 * scale
+    assert integrator.dissipated_energy > 0.0 and integrator.input_work != 0.0
