@@ -138,7 +138,7 @@ def test_harmonic_switched_on_inside_a_step():
     excitation = Excitation('harmonic', amplitude=1.0, frequency=w / (2 * math.pi),
                             phase=0.7, start_time=start)
     dt = 1e-3
-    t, x, forces = run(m, k, c, excitation, dt, steps=20000)
+    t, x, forces = run(m, k, c, excitation, dt)
     forced = forced_closed_form(m, k, c, [(1, 0.0, 1.0)], 0.0, w, 0.7, 0.0, 0.0)
     exact = free_response(m, k, c, X0, V0)(t) + np.where(
         t >= start, forced(np.maximum(t - start, 0.0)), 0.0)
@@ -152,7 +152,7 @@ def test_repeated_impulses_at_instants_inside_steps(regime):
     start, period, impulse = 0.0234567, 0.3141, 0.05
     excitation = Excitation('impulse', impulse=impulse, start_time=start, period=period)
     dt = 1e-3
-    t, x, _ = run(m, k, c, excitation, dt, steps=20000)
+    t, x, _ = run(m, k, c, excitation, dt)
     exact = free_response(m, k, c, X0, V0)(t)
     unit = free_response(m, k, c, 0.0, impulse / m)
     for j in range(int((t[-1] - start) / period) + 1):
