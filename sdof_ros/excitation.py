@@ -102,6 +102,21 @@ class Excitation:
         return self.constant + sum(a * math.cos(n * theta) + b * math.sin(n * theta)
                                    for n, a, b in self.fourier_terms())
 
+    def next_event_after(self, t):
+        """Return the first instant after t where the excitation switches on or kicks."""
+        if self.kind == 'none':
+            return math.inf
+        if t < self.start_time:
+            return self.start_time
+        if self.kind != 'impulse' or self.impulse == 0.0 or self.period <= 0.0:
+            return math.inf
+        j = math.floor((t - self.start_time) / self.period) + 1
+        instant = self.start_time + j * self.period
+        while instant <= t:  # rounding in the division
+            j += 1
+            instant = self.start_time + j * self.period
+        return instant
+
     def impulse_times(self, after, up_to):
         """Return the impulse instants t with after < t <= up_to."""
         if self.kind != 'impulse' or self.impulse == 0.0 or up_to < self.start_time:

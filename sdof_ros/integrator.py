@@ -75,7 +75,7 @@ class ExactIntegrator:
     """
     Advance (q, dq/dt) exactly, driven by a built-in excitation and a held external force.
 
-    The excitation's harmonics are states of a linear exosystem (a cosine and a sine per
+    The excitation's harmonics are states w of a linear exosystem (a cosine and a sine per
     harmonic), augmented to the plant, so one matrix exponential per step advances both with
     no discretisation error at any frequency. The external force passed to step() is held over
     the step (zero-order hold). An event inside a step (the excitation switching on at its
@@ -99,7 +99,10 @@ class ExactIntegrator:
         self._excitation = excitation
         self._time_origin = 0.0
         self._steps = 0
-        self._state = np.zeros(2)
+        # The plant state as floats (scalar arithmetic beats numpy for two numbers); the
+        # exosystem state, which evolves on its own, as an array.
+        self._q = self._v = 0.0
+        self._w = np.zeros(0)
         self.set_system(system, dt)
         self.reset(position, velocity)
 
@@ -126,12 +129,12 @@ class ExactIntegrator:
     @property
     def position(self):
         """Return q (m or rad)."""
-        return float(self._state[0])
+        return self._q
 
     @property
     def velocity(self):
         """Return dq/dt (m/s or rad/s)."""
-        return float(self._state[1])
+        return self._v
 
     def set_system(self, system, dt=None):
         """Change the system or the step; position, velocity and time are kept."""
@@ -153,40 +156,60 @@ class ExactIntegrator:
         """Set the state and put the excitation time back to zero."""
         self._time_origin, self._steps = 0.0, 0
         self.dissipated_energy = self.input_work = 0.0
-        self._state[0], self._state[1] = float(position), float(velocity)
-        self._switch_exosystem(self.time)
+        self._q, self._v = float(position), float(velocity)
+        self._switch_exosystem(0.0)
         if self._started and self._excitation.start_time == 0.0:
             for _ in self._excitation.impulse_times(-1.0, 0.0):
                 self.apply_impulse(self._excitation.impulse)
+        self._next_event = self._excitation.next_event_after(0.0)
 
     def apply_impulse(self, impulse):
         """Jump the velocity by impulse / mass: an impulse (N*s or N*m*s) applied now."""
-        before = self._state[1]
-        self._state[1] += impulse / self._system.mass
+        before = self._v
+        self._v += impulse / self._system.mass
         # Work of an impulse: impulse times the mean of the velocities before and after.
-        self.input_work += impulse * 0.5 * (before + self._state[1])
+        self.input_work += impulse * 0.5 * (before + self._v)
 
     def excitation_force(self):
         """Return the built-in excitation's force (N or N*m) in effect now."""
         if not self._started:
             return 0.0
-        return float(self._output @ self._state) + self._excitation.constant
+        if self._w.size:
+            return float(self._output_w @ self._w) + self._excitation.constant
+        return self._excitation.constant
 
     def step(self, force=0.0):
         """Advance one step with the external force (N or N*m) held; return (q, dq/dt)."""
+        end = self._time_origin + (self._steps + 1) * self._dt
+        if end < self._next_event:
+            self._full_step(force)
+        else:
+            self._split_step(self.time, end, force)
+        self._steps += 1
+        return self._q, self._v
+
+    def _full_step(self, force):
+        # No event can fall inside this step: the common case, kept short.
+        if self._track_energy:
+            self._account(self._energy_forms, force)
+        q, v = self._q, self._v
+        u = force + self._constant if self._started else force
+        q_next = self._p00 * q + self._p01 * v + self._g0 * u
+        v_next = self._p10 * q + self._p11 * v + self._g1 * u
+        w = self._w
+        if w.size:
+            dq, dv = (self._phi_xw @ w).tolist()
+            q_next += dq
+            v_next += dv
+            self._w = self._phi_ww @ w
+        self._q, self._v = q_next, v_next
+
+    def _split_step(self, start, end, force):
         excitation = self._excitation
-        if excitation.kind != 'impulse' and (self._started or excitation.kind == 'none'):
-            # No event can fall inside this step: the common case, kept short.
-            if self._track_energy:
-                self._account(self._energy_forms, force)
-            self._state = self._phi @ self._state + self._gamma * self._input(force)
-            self._steps += 1
-            return self.position, self.velocity
-        start, end = self.time, self._time_origin + (self._steps + 1) * self._dt
         impulses = set(excitation.impulse_times(start, end))
         events = set(impulses)
-        starts = start < excitation.start_time <= end
-        if not self._started and excitation.kind != 'none' and starts:
+        if not self._started and excitation.kind != 'none' and (
+                start < excitation.start_time <= end):
             events.add(excitation.start_time)
         cursor = start
         for instant in sorted(events):
@@ -196,24 +219,22 @@ class ExactIntegrator:
                 self._switch_exosystem(instant)
             if instant in impulses:
                 self.apply_impulse(excitation.impulse)
-        if cursor == start:
-            if self._track_energy:
-                self._account(self._energy_forms, force)
-            self._state = self._phi @ self._state + self._gamma * self._input(force)
-        else:
-            self._advance(end - cursor, force)
-        self._steps += 1
-        return self.position, self.velocity
-
-    def _input(self, force):
-        return force + (self._excitation.constant if self._started else 0.0)
+        self._advance(end - cursor, force)
+        self._next_event = excitation.next_event_after(end)
 
     def _advance(self, tau, force):
-        if tau > 0.0:
-            if self._track_energy:
-                self._account(self._energy_matrices(tau), force)
-            phi, gamma = _zoh(self._matrix, self._input_vector, tau)
-            self._state = phi @ self._state + gamma * self._input(force)
+        """Advance part of a step, tau seconds, through the full augmented transition."""
+        if tau <= 0.0:
+            return
+        if self._track_energy:
+            self._account(self._energy_matrices(tau), force)
+        phi, gamma = _zoh(self._matrix, self._input_vector, tau)
+        u = force + self._constant if self._started else force
+        z = phi @ self._augmented_state() + gamma * u
+        self._q, self._v, self._w = float(z[0]), float(z[1]), z[2:]
+
+    def _augmented_state(self):
+        return np.concatenate(([self._q, self._v], self._w))
 
     def _build(self):
         """Build the augmented exosystem matrices and their one-step transition."""
@@ -231,15 +252,18 @@ class ExactIntegrator:
         matrix[1, :] += output / system.mass           # the force drives the acceleration
         input_vector = np.zeros(size)
         input_vector[1] = 1.0 / system.mass
-        state = np.zeros(size)
-        state[:2] = self._state[:2]
-        self._matrix, self._input_vector, self._output = matrix, input_vector, output
+        self._matrix, self._input_vector = matrix, input_vector
+        self._output_w = output[2:]
         self._terms = terms
-        self._state = state
-        self._phi, self._gamma = _zoh(matrix, input_vector, self._dt)
+        self._constant = excitation.constant
+        phi, gamma = _zoh(matrix, input_vector, self._dt)
+        (self._p00, self._p01), (self._p10, self._p11) = phi[:2, :2].tolist()
+        self._g0, self._g1 = gamma[:2].tolist()
+        self._phi_xw, self._phi_ww = phi[:2, 2:], phi[2:, 2:]
         if self._track_energy:
             self._energy_forms = self._energy_matrices(self._dt)
         self._switch_exosystem(self.time)
+        self._next_event = excitation.next_event_after(self.time)
 
     def _energy_matrices(self, tau):
         """Return the quadratic forms of (state, u) giving dissipation and work over tau."""
@@ -249,14 +273,15 @@ class ExactIntegrator:
         with_input[:size, size] = self._input_vector
         velocity = np.zeros(size + 1)
         velocity[1] = 1.0
-        force = np.append(self._output, 1.0)          # f = H w + u
+        force = np.concatenate(([0.0, 0.0], self._output_w, [1.0]))   # f = H w + u
         dissipation = self._system.damping * np.outer(velocity, velocity)
         power = 0.5 * (np.outer(force, velocity) + np.outer(velocity, force))
         return (_quadratic_integral(with_input, dissipation, tau),
                 _quadratic_integral(with_input, power, tau))
 
     def _account(self, forms, force):
-        z = np.append(self._state, self._input(force))
+        u = force + self._constant if self._started else force
+        z = np.append(self._augmented_state(), u)
         dissipation, work = forms
         self.dissipated_energy += float(z @ dissipation @ z)
         self.input_work += float(z @ work @ z)
@@ -266,7 +291,9 @@ class ExactIntegrator:
         excitation = self._excitation
         self._started = excitation.kind != 'none' and t >= excitation.start_time
         theta = excitation.angular_frequency * (t - excitation.start_time) + excitation.phase
-        for index, (harmonic, _, _) in enumerate(self._terms):
-            on = self._started
-            self._state[2 + 2 * index] = math.cos(harmonic * theta) if on else 0.0
-            self._state[3 + 2 * index] = math.sin(harmonic * theta) if on else 0.0
+        w = np.zeros(2 * len(self._terms))
+        if self._started:
+            for index, (harmonic, _, _) in enumerate(self._terms):
+                w[2 * index] = math.cos(harmonic * theta)
+                w[2 * index + 1] = math.sin(harmonic * theta)
+        self._w = w
