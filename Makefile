@@ -13,7 +13,7 @@ PACKAGE_FILES := requirements.txt setup.py setup.cfg package.xml resource/sdof_r
 # DDS discovery stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: run test setup clean
+.PHONY: run test bench setup clean
 
 setup: $(INSTALLED)
 
@@ -30,6 +30,14 @@ run: $(INSTALLED)
 
 test: $(INSTALLED)
 	$(VENV_PYTHON) -m pytest test
+
+# The benchmark suite (about 12 minutes): figures for docs/benchmarks.md, not pass/fail.
+bench: $(INSTALLED)
+	$(VENV_PYTHON) benchmarks/bench_sleep.py
+	$(VENV_PYTHON) benchmarks/bench_integrator.py
+	$(VENV_PYTHON) benchmarks/bench_offline.py
+	$(VENV_PYTHON) benchmarks/bench_latency.py
+	$(VENV_PYTHON) benchmarks/bench_rates.py
 
 clean:
 	rm -rf $(VENV) build install log .pytest_cache *.egg-info

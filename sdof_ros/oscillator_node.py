@@ -21,6 +21,7 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 from diagnostic_msgs.msg import KeyValue
+import numpy as np
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -38,8 +39,7 @@ from sdof_ros.node_parameters import excitation_from
 from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.node_parameters import system_from
 from sdof_ros.ros_parameters import ParameterGate
-from sdof_ros.ros_time import run_nodes
-from sdof_ros.ros_time import time_from_ns
+from sdof_ros.node_runner import run_nodes
 from sdof_ros.sim_clock import Pacer
 from sdof_ros.sim_clock import SimulationClock
 from sensor_msgs.msg import JointState
@@ -96,7 +96,11 @@ class Oscillator(Node):
         self._sim_clock = SimulationClock(start_ns, values['rate'])
         self._real_time_factor = values['real_time_factor']
         self._pacer = Pacer(self._sim_clock.period)
-        self._message = JointState(name=[values['joint_name']])
+        # One message, updated in place each step: filling arrays and the stamp in place costs
+        # a fraction of building new ones, and publish() serialises it before returning.
+        self._message = JointState(name=[values['joint_name']], position=[0.0], velocity=[0.0],
+                                   effort=[0.0])
+        self._clock_message = Clock()
         self._state_publisher = self.create_publisher(
             JointState, STATE_TOPIC, 10,
             qos_overriding_options=QoSOverridingOptions.with_default_policies())
@@ -111,6 +115,7 @@ class Oscillator(Node):
         self._diagnostics_publisher = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self._steps_done = 0
         self._slipped_steps = 0
+        self._lateness = []  # s, publish time minus deadline, since the last timing report
         self._timing_window = (time.monotonic(), 0, 0)
         self.create_timer(TIMING_PERIOD, self._publish_timing)
         self.create_service(Trigger, 'sdof/reset', self._on_reset)
@@ -227,6 +232,7 @@ class Oscillator(Node):
         if self._real_time_factor > 0.0:
             self._pacer.restart(self._sim_clock.period / self._real_time_factor)
         self._timing_window = (time.monotonic(), self._steps_done, self._slipped_steps)
+        self._lateness = []
         self._wake.set()
 
     def _due_steps(self):
@@ -262,6 +268,7 @@ class Oscillator(Node):
         now = time.monotonic()
         with self._lock:
             steps, slipped, paused = self._steps_done, self._slipped_steps, self._paused
+            lateness, self._lateness = self._lateness, []
         since, steps_before, slipped_before = self._timing_window
         self._timing_window = (now, steps, slipped)
         achieved = (steps - steps_before) / (now - since) if now > since else 0.0
@@ -287,6 +294,14 @@ class Oscillator(Node):
                      value=repr(achieved / values['rate'])),
             KeyValue(key='slipped_steps', value=str(slipped)),
         ]
+        if lateness:
+            # How late each step was published against its deadline, over the window.
+            p50, p99 = np.percentile(lateness, [50, 99]) * 1e6
+            status.values += [
+                KeyValue(key='lateness_p50_us', value=repr(float(p50))),
+                KeyValue(key='lateness_p99_us', value=repr(float(p99))),
+                KeyValue(key='lateness_max_us', value=repr(max(lateness) * 1e6)),
+            ]
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_publisher.publish(array)
@@ -315,8 +330,12 @@ class Oscillator(Node):
             while not self._stop_event.is_set():
                 with self._lock:
                     due = self._due_steps()
-                    for _ in range(due):
+                    paced = self._real_time_factor > 0.0
+                    for ahead in range(1, due + 1):
                         self._advance()
+                        if paced:
+                            self._lateness.append(
+                                time.monotonic() - self._pacer.deadline(ahead))
                     self._pacer.mark_done(due)
                     wait = self._wait_time()
                     flat_out = self._real_time_factor == 0.0
@@ -335,15 +354,17 @@ class Oscillator(Node):
 
     def _publish(self, stamp_ns):
         message = self._message
-        message.header.stamp = time_from_ns(stamp_ns)
+        stamp = message.header.stamp
+        stamp.sec, stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
         position, velocity = self._integrator.position, self._integrator.velocity
-        message.position = [position]
-        message.velocity = [velocity]
+        message.position[0] = position
+        message.velocity[0] = velocity
         # The total external force at this stamp: excitation plus the held topic force.
-        message.effort = [self._integrator.excitation_force() + self._topic_force]
+        message.effort[0] = self._integrator.excitation_force() + self._topic_force
         self._state_publisher.publish(message)
         if self._clock_publisher is not None and self._gate.values['publish_clock']:
-            self._clock_publisher.publish(Clock(clock=message.header.stamp))
+            self._clock_message.clock = stamp
+            self._clock_publisher.publish(self._clock_message)
         if not self._overflow_reported and not (math.isfinite(position)
                                                 and math.isfinite(velocity)):
             self._overflow_reported = True

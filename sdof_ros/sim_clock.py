@@ -108,6 +108,10 @@ class Pacer:
         """Record that count due steps have been run."""
         self.deadlines_met += count
 
+    def deadline(self, ahead=1):
+        """Return the monotonic time of the step `ahead` steps after the last one run."""
+        return self._start + (self.deadlines_met + ahead) * self._period
+
     def next_deadline(self):
         """Return the monotonic time of the next step not yet run."""
         return self._start + (self.deadlines_met + 1) * self._period

@@ -18,7 +18,7 @@ from ament_flake8.main import main_with_errors
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = [str(ROOT / name) for name in ('sdof_ros', 'test', 'launch', 'setup.py')]
+SOURCES = [str(ROOT / name) for name in ('sdof_ros', 'test', 'launch', 'benchmarks', 'setup.py')]
 
 
 @pytest.mark.flake8

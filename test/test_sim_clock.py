@@ -68,4 +68,6 @@ def test_pacer_catches_up_late_steps_without_drift():
     assert pacer.due() == 5
     pacer.mark_done(5)
     assert pacer.next_deadline() == pytest.approx(100.07)
+    assert pacer.deadline(3) == pytest.approx(100.09)
     assert pacer.lateness() == pytest.approx(0.0051)
+    assert pacer.period == 0.01

@@ -12,21 +12,14 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Small helpers shared by the nodes: time stamps and the run-a-node main loop."""
+"""The run-a-node main loop shared by the executables."""
 
 import sys
 
-from builtin_interfaces.msg import Time
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
 from sdof_ros.ros_parameters import ParameterStartupError
-
-
-def time_from_ns(stamp_ns):
-    """Return a builtin_interfaces/Time for integer nanoseconds."""
-    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
-    return Time(sec=sec, nanosec=nanosec)
 
 
 def run_nodes(make_nodes, args=None, executor=None, on_start=None):
