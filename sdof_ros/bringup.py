@@ -30,9 +30,9 @@ from sdof_ros.diagnostics_node import Diagnostics
 from sdof_ros.diagnostics_node import DIAGNOSTICS_TOPIC
 from sdof_ros.diagnostics_node import REGIME_QOS
 from sdof_ros.diagnostics_node import REGIME_TOPIC
+from sdof_ros.node_runner import run_nodes
 from sdof_ros.oscillator_node import Oscillator
 from sdof_ros.oscillator_node import STATE_TOPIC
-from sdof_ros.node_runner import run_nodes
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 

@@ -28,12 +28,12 @@ from rclpy.qos import ReliabilityPolicy
 
 from sdof_ros.node_parameters import DIAGNOSTICS_PARAMETERS
 from sdof_ros.node_parameters import system_from
+from sdof_ros.node_runner import run_nodes
 from sdof_ros.regime import ASYMPTOTICALLY_STABLE
 from sdof_ros.regime import characterize
 from sdof_ros.regime import key_values
 from sdof_ros.regime import MARGINALLY_STABLE
 from sdof_ros.ros_parameters import ParameterGate
-from sdof_ros.node_runner import run_nodes
 from std_msgs.msg import String
 
 COEFFICIENTS = ('mass', 'stiffness', 'damping')

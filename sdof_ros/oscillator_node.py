@@ -38,8 +38,8 @@ from sdof_ros.node_parameters import check_oscillator
 from sdof_ros.node_parameters import excitation_from
 from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.node_parameters import system_from
-from sdof_ros.ros_parameters import ParameterGate
 from sdof_ros.node_runner import run_nodes
+from sdof_ros.ros_parameters import ParameterGate
 from sdof_ros.sim_clock import Pacer
 from sdof_ros.sim_clock import SimulationClock
 from sensor_msgs.msg import JointState
