@@ -52,6 +52,21 @@ def stamp_ns(message):
     return message.header.stamp.sec * 1_000_000_000 + message.header.stamp.nanosec
 
 
+class Recorder:
+    """Messages received on a topic by a probe, each with its monotonic arrival time."""
+
+    def __init__(self, probe, message_type=None, topic='/sdof/state'):
+        if message_type is None:
+            from sensor_msgs.msg import JointState as message_type
+        self.messages = []
+        self.arrivals = []
+        probe.node.create_subscription(message_type, topic, self._on_message, 100)
+
+    def _on_message(self, message):
+        self.messages.append(message)
+        self.arrivals.append(time.monotonic())
+
+
 class NodeProcess:
     """One package executable running in its own process, its output kept in files."""
 

@@ -15,12 +15,11 @@
 """sdof_oscillator in its own process, seen by a test node over DDS."""
 
 import math
-import time
 
 import pytest
 from rcl_interfaces.msg import ParameterType
+from ros_harness import Recorder
 from ros_harness import stamp_ns
-from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 MASS, STIFFNESS, DAMPING = 2.0, 50.0, 1.0
@@ -39,24 +38,12 @@ def propagate(m, k, c, x0, v0, t):
     return x, v
 
 
-class StateRecorder:
-
-    def __init__(self, probe, topic='/sdof/state'):
-        self.messages = []
-        self.arrivals = []
-        probe.node.create_subscription(JointState, topic, self._on_message, 100)
-
-    def _on_message(self, message):
-        self.messages.append(message)
-        self.arrivals.append(time.monotonic())
-
-
 @pytest.fixture
 def oscillator(launch, probe):
     process = launch('oscillator', ros_arguments=[
         '-p', f'mass:={MASS}', '-p', f'stiffness:={STIFFNESS}', '-p', f'damping:={DAMPING}',
         '-p', 'initial_position:=0.2', '-p', f'rate:={RATE}', '-p', 'joint_name:=spring'])
-    recorder = StateRecorder(probe)
+    recorder = Recorder(probe)
     assert probe.spin_until(lambda: len(recorder.messages) >= 5, 30.0), process.stderr
     yield process, recorder
     assert process.interrupt() == 0, process.stderr
@@ -139,7 +126,7 @@ def test_bad_start_up_parameter_stops_with_one_line_reason(launch):
 def test_rate_change_and_reset_to_the_initial_condition(launch, probe):
     process = launch('oscillator', ros_arguments=[
         '-p', 'initial_position:=0.3', '-p', 'initial_velocity:=-0.2', '-p', 'rate:=100.0'])
-    recorder = StateRecorder(probe)
+    recorder = Recorder(probe)
     assert probe.spin_until(lambda: len(recorder.messages) >= 5, 30.0), process.stderr
     [result] = probe.set_parameters('/sdof_oscillator', {'rate': 400})
     assert result.successful, result.reason

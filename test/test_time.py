@@ -14,28 +14,15 @@
 
 """Real-time factor, /clock for use_sim_time nodes, and honest reports of a missed rate."""
 
-import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 import rclpy
 from rclpy.parameter import Parameter
+from ros_harness import Recorder
 from ros_harness import stamp_ns
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
-
-
-class Recorder:
-
-    def __init__(self, probe, message_type=JointState, topic='/sdof/state'):
-        self.messages = []
-        self.arrivals = []
-        probe.node.create_subscription(message_type, topic, self._on_message, 100)
-
-    def _on_message(self, message):
-        self.messages.append(message)
-        self.arrivals.append(time.monotonic())
 
 
 def simulated_per_wall_second(probe, recorder, window=2.0):
