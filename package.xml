@@ -23,6 +23,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- simulate and analyze also need rosbags, which comes from PyPI: pip install rosbags -->
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
 

@@ -31,6 +31,7 @@ setup(
             'bringup = sdof_ros.entry_points:bringup',
             'describe = sdof_ros.entry_points:describe',
             'simulate = sdof_ros.entry_points:simulate',
+            'analyze = sdof_ros.entry_points:analyze',
         ],
     },
 )

@@ -12,21 +12,45 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Start sdof_oscillator and sdof_diagnostics with config/default.yaml."""
+"""
+Start sdof_oscillator and sdof_diagnostics, and optionally record them.
+
+    ros2 launch sdof_ros sdof.launch.py [namespace:=robot] [params_file:=my.yaml]
+        [use_sim_time:=true] [record:=true] [bag:=my_bag]
+"""
 
 import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
+from sdof_ros.launch_recording import recorder
+from sdof_ros.launch_recording import recording_arguments
 
 
 def generate_launch_description():
-    """Return both nodes with the package's default parameters."""
-    params = os.path.join(get_package_share_directory('sdof_ros'), 'config', 'default.yaml')
+    """Return both nodes in one namespace, with their parameters file and the recorder."""
+    default_params = os.path.join(get_package_share_directory('sdof_ros'), 'config',
+                                  'default.yaml')
+    namespace = LaunchConfiguration('namespace')
+    parameters = [LaunchConfiguration('params_file'),
+                  {'use_sim_time': LaunchConfiguration('use_sim_time')}]
     return LaunchDescription([
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='namespace of both nodes and their sdof/ topics'),
+        DeclareLaunchArgument('params_file', default_value=default_params,
+                              description='parameters file of both nodes (node keys /**/name '
+                                          'match in any namespace)'),
+        DeclareLaunchArgument('use_sim_time', default_value='false',
+                              choices=['true', 'false'],
+                              description='follow /clock (publish_clock:=true, Gazebo, or '
+                                          'ros2 bag play --clock)'),
+        *recording_arguments(),
         Node(package='sdof_ros', executable='oscillator', name='sdof_oscillator',
-             parameters=[params], output='screen', emulate_tty=True),
+             namespace=namespace, parameters=parameters, output='screen', emulate_tty=True),
         Node(package='sdof_ros', executable='diagnostics', name='sdof_diagnostics',
-             parameters=[params], output='screen', emulate_tty=True),
+             namespace=namespace, parameters=parameters, output='screen', emulate_tty=True),
+        recorder(),
     ])

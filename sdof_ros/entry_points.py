@@ -17,7 +17,9 @@ Console entry points that keep Ctrl-C clean from the very first instant.
 
 The node modules import rclpy, numpy and scipy, which takes a noticeable fraction of a second;
 a Ctrl-C in that time would print a KeyboardInterrupt traceback from inside some import. These
-functions import the node module only once they can catch it.
+functions import the node module only once they can catch it. The nodes end a Ctrl-C with
+status 0 themselves; a tool interrupted mid-work (analyze on a long bag) ends with 130, as a
+shell does.
 """
 
 import importlib
@@ -28,7 +30,10 @@ def _run(module_name):
         module = importlib.import_module(module_name)
     except KeyboardInterrupt:
         return 0
-    return module.main()
+    try:
+        return module.main()
+    except KeyboardInterrupt:
+        return 130
 
 
 def oscillator():
@@ -54,3 +59,8 @@ def describe():
 def simulate():
     """Simulate offline and write CSV or a rosbag2."""
     return _run('sdof_ros.simulate')
+
+
+def analyze():
+    """Identify the oscillator recorded in a bag."""
+    return _run('sdof_ros.analyze')

@@ -67,6 +67,44 @@ class Recorder:
         self.arrivals.append(time.monotonic())
 
 
+class BagRecorder:
+    """
+    Topics of the live graph written to a rosbag2 through rosbags' Writer.
+
+    What `ros2 bag record` does: subscribe with the publishers' QoS, take each message still
+    serialized (raw=True, no Python message built), and write it with its receive time.
+    """
+
+    def __init__(self, probe, path, topics, storage='mcap'):
+        from rosbags.rosbag2 import StoragePlugin
+        from rosbags.rosbag2 import Writer
+        from rosbags.typesys import get_typestore
+        from rosbags.typesys import Stores
+        typestore = get_typestore(Stores.ROS2_JAZZY)
+        plugin = {'mcap': StoragePlugin.MCAP, 'sqlite3': StoragePlugin.SQLITE3}[storage]
+        self.counts = dict.fromkeys(topics, 0)
+        self._writer = Writer(path, version=8, storage_plugin=plugin)
+        self._writer.open()
+        for topic, (message_type, qos) in topics.items():
+            package = message_type.__module__.split('.')[0]
+            connection = self._writer.add_connection(
+                topic, f'{package}/msg/{message_type.__name__}', typestore=typestore)
+            probe.node.create_subscription(
+                message_type, topic,
+                lambda data, c=connection, t=topic: self._write(c, t, data), qos, raw=True)
+
+    def _write(self, connection, topic, data):
+        if self._writer is not None:
+            self._writer.write(connection, time.time_ns(), data)
+            self.counts[topic] += 1
+
+    def close(self):
+        """Finish the bag (metadata.yaml); later messages are not written."""
+        writer, self._writer = self._writer, None
+        if writer is not None:
+            writer.close()
+
+
 class NodeProcess:
     """One package executable running in its own process, its output kept in files."""
 

@@ -1,0 +1,355 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Identification of an SDOF system from a sampled response, two ways.
+
+- The logarithmic decrement over successive extrema of the free motion.
+- A least-squares fit of the discrete second-order model
+  x[k+1] = a1 x[k] + a2 x[k-1] + b1 f[k] + b2 f[k-1], whose poles z give s = ln(z)/dt. The
+  f[k-1] term is the one the zero-order hold of the force puts in the exact discretisation;
+  without it a forced record would bias a1 and a2. A free record has no force terms at all.
+  The model is exact for a force held between samples (sdof/force); for the built-in continuous
+  excitations its force terms are an approximation of order dt.
+
+Both take samples on a uniform grid and tolerate gaps (dropped messages): only runs of
+consecutive samples enter a peak spacing or a regression row.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Optional, Tuple
+
+import numpy as np
+
+from sdof_ros.regime import Characteristics
+from sdof_ros.regime import characterize
+from sdof_ros.system import SdofSystem
+
+# Relative tolerance on zeta = 0 and |zeta| = 1 when naming the regime the data show: an
+# estimate from data never lands exactly on 0 or 1.
+DEFAULT_DAMPING_TOLERANCE = 1e-3
+
+# Extrema smaller than this fraction of the largest are rounding noise, not motion.
+_PEAK_FLOOR = 1e-9
+
+
+class IdentificationError(ValueError):
+    """The samples cannot identify a second-order system; the message says why."""
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """
+    Modal quantities estimated by one method, with their spread (one standard deviation).
+
+    Frequencies in rad/s; a quantity the estimate does not have is None.
+    """
+
+    method: str
+    natural_frequency: Optional[float]
+    damping_ratio: Optional[float]
+    damped_frequency: Optional[float]
+    log_decrement: Optional[float]
+    natural_frequency_spread: Optional[float]
+    damping_ratio_spread: Optional[float]
+
+
+@dataclass(frozen=True)
+class DecrementFit:
+    """The logarithmic-decrement estimate and the extrema it came from."""
+
+    estimate: Estimate
+    peak_times: np.ndarray
+    peak_values: np.ndarray
+    half_cycles: np.ndarray
+
+
+@dataclass(frozen=True)
+class ArxFit:
+    """The least-squares discrete model, its poles and the continuous system they imply."""
+
+    estimate: Estimate
+    characteristics: Characteristics
+    coefficients: Tuple[float, float, float, float]
+    z_poles: Tuple[complex, complex]
+    s_poles: Tuple[complex, complex]
+    stiffness_per_mass: float
+    damping_per_mass: float
+    # Static deflection per unit force, (b1 + b2) / (1 - a1 - a2): 1/k when forced.
+    static_compliance: Optional[float]
+    rms_residual: float
+    rows: int
+
+
+def sample_time(times):
+    """Return the grid step (s): the median spacing of the stamps."""
+    steps = np.diff(times)
+    if steps.size == 0:
+        raise IdentificationError('too little motion to identify anything: one sample')
+    dt = float(np.median(steps))
+    if not dt > 0.0:
+        raise IdentificationError('the stamps do not increase: not a sampled response')
+    return dt
+
+
+def consecutive(times, dt):
+    """Return, per spacing, whether the two samples are neighbours on the grid."""
+    # Integer-ns stamps of k/rate differ from dt by at most a nanosecond.
+    return np.abs(np.diff(times) - dt) <= max(2e-9, 1e-3 * dt)
+
+
+def _modal(stiffness_per_mass, damping_per_mass, tolerance):
+    """Return characterize() of the unit-mass system, with zeta = 0 snapped within tolerance."""
+    c = damping_per_mass
+    if stiffness_per_mass > 0.0 and abs(c) <= tolerance * 2.0 * math.sqrt(stiffness_per_mass):
+        c = 0.0
+    return characterize(SdofSystem(1.0, stiffness_per_mass, c), critical_tolerance=tolerance)
+
+
+def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
+    """
+    Fit x[k+1] = a1 x[k] + a2 x[k-1] + b1 f[k] + b2 f[k-1] by least squares.
+
+    Parameters
+    ----------
+    times, position, force : array_like
+        Stamps (s), coordinate and applied force at each sample.
+    tolerance : float
+        Relative tolerance for naming zeta = 0 and zeta = 1.
+
+    Returns
+    -------
+    ArxFit
+
+    Raises
+    ------
+    IdentificationError
+        With too few rows, no motion, or poles no sampled second-order system has.
+
+    """
+    t, x, f = (np.asarray(a, dtype=float) for a in (times, position, force))
+    dt = sample_time(t)
+    neighbours = consecutive(t, dt)
+    rows = np.flatnonzero(neighbours[:-1] & neighbours[1:]) + 1
+    if rows.size < 8:
+        raise IdentificationError(
+            f'too little motion to identify anything: {rows.size} runs of three consecutive '
+            'samples (at least 8 are needed)')
+    scale = float(np.max(np.abs(x[rows])))
+    if not np.ptp(x) > _PEAK_FLOOR * scale or scale == 0.0:
+        raise IdentificationError(
+            f'too little motion to identify anything: the position stays at {x[0]:.6g} '
+            f'over {x.size} samples')
+    columns = [x[rows], x[rows - 1]]
+    forced = bool(np.any(f[rows] != 0.0) or np.any(f[rows - 1] != 0.0))
+    varying = forced and bool(np.ptp(np.concatenate((f[rows], f[rows - 1]))) > 0.0)
+    if forced:
+        columns.append(f[rows])
+    if varying:
+        columns.append(f[rows - 1])
+    design = np.column_stack(columns)
+    target = x[rows + 1]
+    # Column scaling keeps the conditioning test meaningful when force and motion differ by
+    # orders of magnitude.
+    norms = np.linalg.norm(design, axis=0)
+    norms[norms == 0.0] = 1.0
+    singular = np.linalg.svd(design[:, :2] / norms[:2], compute_uv=False)
+    if singular[-1] <= 1e-12 * singular[0]:
+        raise IdentificationError(
+            'too little motion to identify anything: x[k] and x[k-1] are proportional, so the '
+            'record shows at most one mode')
+    solution, _, rank, _ = np.linalg.lstsq(design / norms, target, rcond=None)
+    theta = solution / norms
+    residual = target - design @ theta
+    a1, a2 = float(theta[0]), float(theta[1])
+    b1 = float(theta[2]) if forced else 0.0
+    b2 = float(theta[3]) if varying else 0.0
+
+    z_poles = _z_poles(a1, a2)
+    s_poles = tuple(complex(np.log(z)) / dt for z in z_poles)
+    stiffness_per_mass = float((s_poles[0] * s_poles[1]).real)
+    damping_per_mass = float(-(s_poles[0] + s_poles[1]).real)
+    ch = _modal(stiffness_per_mass, damping_per_mass, tolerance)
+
+    dof = max(rows.size - design.shape[1], 1)
+    variance = float(residual @ residual) / dof
+    covariance = variance * np.linalg.pinv((design / norms).T @ (design / norms))
+    covariance = covariance / np.outer(norms, norms)
+    spreads = _spreads(a1, a2, dt, covariance[:2, :2])
+
+    gain_denominator = 1.0 - a1 - a2
+    static_compliance = ((b1 + b2) / gain_denominator
+                         if forced and gain_denominator != 0.0 else None)
+    estimate = Estimate(
+        method='arx', natural_frequency=ch.natural_frequency, damping_ratio=ch.damping_ratio,
+        damped_frequency=ch.damped_frequency, log_decrement=ch.log_decrement,
+        natural_frequency_spread=spreads[0], damping_ratio_spread=spreads[1])
+    return ArxFit(
+        estimate=estimate, characteristics=ch, coefficients=(a1, a2, b1, b2),
+        z_poles=z_poles, s_poles=s_poles,
+        stiffness_per_mass=stiffness_per_mass, damping_per_mass=damping_per_mass,
+        static_compliance=static_compliance,
+        rms_residual=float(np.sqrt(np.mean(residual ** 2))), rows=int(rows.size))
+
+
+def _z_poles(a1, a2):
+    """Return the roots of z^2 - a1 z - a2, refusing those no sampled oscillator has."""
+    roots = np.roots([1.0, -a1, -a2])
+    for z in roots:
+        if abs(z) == 0.0:
+            raise IdentificationError(
+                'a pole at z = 0: the data are not a sampled second-order response')
+        if abs(z.imag) <= 1e-12 * abs(z) and z.real < 0.0:
+            raise IdentificationError(
+                f'a pole on the negative real axis (z = {z.real:.6g}): the motion is sampled '
+                'below twice its frequency, or is not a second-order response')
+    if abs(roots[0].imag) <= 1e-12 * abs(roots[0]):
+        roots = roots.real.astype(complex)
+    first, second = sorted(roots, key=lambda z: (z.real, z.imag))
+    return complex(first), complex(second)
+
+
+def _natural_and_ratio(a1, a2, dt):
+    """Return (omega_n, zeta) of the continuous system behind a1, a2; NaN where undefined."""
+    roots = np.roots([1.0, -a1, -a2]).astype(complex)
+    s = np.log(roots) / dt
+    stiffness_per_mass = (s[0] * s[1]).real
+    if not stiffness_per_mass > 0.0:
+        return math.nan, math.nan
+    omega = math.sqrt(stiffness_per_mass)
+    return omega, -(s[0] + s[1]).real / (2.0 * omega)
+
+
+def _spreads(a1, a2, dt, covariance):
+    """Return the standard deviations of omega_n and zeta, by first-order propagation."""
+    centre = np.array(_natural_and_ratio(a1, a2, dt))
+    if not np.all(np.isfinite(centre)):
+        return None, None
+    jacobian = np.empty((2, 2))
+    for column, (da1, da2) in enumerate(((1.0, 0.0), (0.0, 1.0))):
+        h = 1e-7 * max(abs(a1 if da1 else a2), 1e-3)
+        shifted = np.array(_natural_and_ratio(a1 + h * da1, a2 + h * da2, dt))
+        jacobian[:, column] = (shifted - centre) / h
+    variance = np.einsum('ij,jk,ik->i', jacobian, covariance, jacobian)
+    return tuple(float(math.sqrt(max(v, 0.0))) for v in variance)
+
+
+def free_segment(force):
+    """Return the index where the force last changed: the motion after it is free."""
+    f = np.asarray(force, dtype=float)
+    changes = np.flatnonzero(f[1:] != f[:-1])
+    return int(changes[-1] + 1) if changes.size else 0
+
+
+def find_extrema(times, displacement, dt):
+    """
+    Return (times, values) of the extrema of a sampled displacement, refined by a parabola.
+
+    Maxima above zero and minima below it, each from three consecutive samples; the parabola
+    through them puts the extremum between the samples.
+    """
+    t, y = np.asarray(times, dtype=float), np.asarray(displacement, dtype=float)
+    if y.size < 3:
+        return np.empty(0), np.empty(0)
+    neighbours = consecutive(t, dt)
+    left, middle, right = y[:-2], y[1:-1], y[2:]
+    peak = ((middle > left) & (middle >= right) & (middle > 0.0)) | (
+        (middle < left) & (middle <= right) & (middle < 0.0))
+    peak &= neighbours[:-1] & neighbours[1:]
+    index = np.flatnonzero(peak) + 1
+    y0, y1, y2 = y[index - 1], y[index], y[index + 1]
+    curvature = y0 - 2.0 * y1 + y2
+    flat = curvature == 0.0
+    offset = np.where(flat, 0.0, 0.5 * (y0 - y2) / np.where(flat, 1.0, curvature))
+    values = y1 - 0.25 * (y0 - y2) * offset
+    keep = np.abs(values) > _PEAK_FLOOR * np.max(np.abs(values), initial=0.0)
+    return (t[index] + offset * dt)[keep], values[keep]
+
+
+def fit_decrement(times, displacement):
+    """
+    Estimate zeta and omega_n from the logarithmic decrement of successive extrema.
+
+    Successive extrema of a free damped oscillation are half a damped period apart and their
+    magnitudes fall by exp(delta / 2) each. ln|peak| and peak time are fitted against the
+    half-cycle index by least squares: the slopes give -delta/2 and T_d/2. The spread is the
+    standard deviation of the decrement between neighbouring extrema.
+
+    Parameters
+    ----------
+    times, displacement : array_like
+        Stamps (s) and the displacement from the equilibrium.
+
+    Returns
+    -------
+    DecrementFit
+
+    Raises
+    ------
+    IdentificationError
+        With fewer than three extrema: the motion does not oscillate, or the record is shorter
+        than a period.
+
+    """
+    t = np.asarray(times, dtype=float)
+    dt = sample_time(t)
+    peak_times, peak_values = find_extrema(t, displacement, dt)
+    if peak_times.size < 3:
+        raise IdentificationError(
+            f'{peak_times.size} extrema: no oscillation to take a logarithmic decrement of')
+    gaps = np.diff(peak_times)
+    half_period = float(np.median(gaps))
+    steps = np.rint(gaps / half_period).astype(int)
+    if np.any(steps < 1):
+        raise IdentificationError('extrema closer than half a period: not a free oscillation')
+    half_cycles = np.concatenate(([0], np.cumsum(steps)))
+    logs = np.log(np.abs(peak_values))
+    slope, _ = np.polyfit(half_cycles, logs, 1)
+    half_period, _ = np.polyfit(half_cycles, peak_times, 1)
+    delta = -2.0 * float(slope)
+    per_pair = -2.0 * np.diff(logs) / steps
+    zeta = delta / math.sqrt(4.0 * math.pi ** 2 + delta ** 2)
+    damped = math.pi / float(half_period)
+    natural = damped / math.sqrt(1.0 - zeta ** 2)
+    # Three or more extrema give two or more neighbour pairs, so both spreads exist.
+    delta_spread = float(np.std(per_pair, ddof=1))
+    four_pi_squared = 4.0 * math.pi ** 2
+    zeta_spread = delta_spread * four_pi_squared / (four_pi_squared + delta ** 2) ** 1.5
+    period_spread = 2.0 * float(np.std(gaps / steps, ddof=1))
+    natural_spread = natural * math.hypot(period_spread / (2.0 * half_period),
+                                          zeta * zeta_spread / (1.0 - zeta ** 2))
+    estimate = Estimate(
+        method='log_decrement', natural_frequency=natural, damping_ratio=zeta,
+        damped_frequency=damped, log_decrement=delta,
+        natural_frequency_spread=natural_spread, damping_ratio_spread=zeta_spread)
+    return DecrementFit(estimate=estimate, peak_times=peak_times, peak_values=peak_values,
+                        half_cycles=half_cycles)
+
+
+def energy_decay(times, energy, period=None):
+    """
+    Return (decay_rate in 1/s, fraction lost per period) from a least-squares fit of ln E(t).
+
+    For a lightly damped oscillator E falls as exp(-2 zeta omega_n t) on average. Samples with
+    no stored energy are left out. The fraction is None without a period.
+    """
+    t, e = np.asarray(times, dtype=float), np.asarray(energy, dtype=float)
+    keep = e > 0.0
+    if np.count_nonzero(keep) < 2:
+        return None, None
+    slope, _ = np.polyfit(t[keep], np.log(e[keep]), 1)
+    rate = -float(slope)
+    loss = None if period is None else 1.0 - math.exp(-rate * period)
+    return rate, loss

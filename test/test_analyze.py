@@ -1,0 +1,315 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Real nodes recorded into rosbag2 files (mcap and sqlite3), then analyze run on them.
+
+The recorder is what `ros2 bag record` is: serialized messages off the live topics, written
+with their receive times. The expected values come from the model's closed form.
+"""
+
+import csv
+import json
+import math
+from pathlib import Path
+import subprocess
+import sys
+
+from diagnostic_msgs.msg import DiagnosticArray
+import numpy as np
+import pytest
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from ros_harness import BagRecorder
+from ros_harness import NodeProcess
+from ros_harness import Probe
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from std_msgs.msg import String
+
+BIN = Path(sys.executable).parent
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+TOPICS = {'/sdof/state': (JointState, QoSProfile(depth=1000)),
+          '/diagnostics': (DiagnosticArray, QoSProfile(depth=100)),
+          '/sdof/regime': (String, LATCHED)}
+# omega_n = 10 rad/s, zeta = 0.05.
+UNDERDAMPED = ['-p', 'mass:=1.0', '-p', 'stiffness:=100.0', '-p', 'damping:=1.0']
+
+
+def analyze(*arguments):
+    return subprocess.run([str(BIN / 'analyze'), *map(str, arguments)], capture_output=True,
+                          text=True, timeout=120)
+
+
+def report_of(*arguments):
+    result = analyze(*arguments, '--json')
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+class ModelWatch:
+    """Counts /diagnostics arrays, and notes when the diagnostics node knows the model."""
+
+    def __init__(self, probe):
+        self.arrays = 0
+        self.known = False
+        probe.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_array, 100)
+
+    def _on_array(self, array):
+        self.arrays += 1
+        self.known |= any(status.name.startswith('sdof: ') and status.values
+                          for status in array.status)
+
+
+def record(directory, storage, oscillator_arguments, diagnostics_arguments=(),
+           messages=800, real_time_factor=4.0, during=None):
+    """Run diagnostics and oscillator; record TOPICS until the model and `messages` are in."""
+    probe = Probe('sdof_test_recorder')
+    bag = Path(directory) / f'bag_{storage}'
+    processes = []
+    try:
+        processes.append(NodeProcess('diagnostics', (), list(diagnostics_arguments), directory))
+        recorder = BagRecorder(probe, str(bag), TOPICS, storage)
+        watch = ModelWatch(probe)
+        processes.append(NodeProcess('oscillator', (), [
+            '-p', 'rate:=100.0', '-p', f'real_time_factor:={real_time_factor}',
+            *oscillator_arguments], directory))
+        assert probe.spin_until(lambda: recorder.counts['/sdof/state'] > 0, 30.0), \
+            processes[-1].stderr
+        if during is not None:
+            during(probe)
+        # The recorder's own subscription has written every array the watch has seen.
+        assert probe.spin_until(
+            lambda: recorder.counts['/sdof/state'] >= messages and watch.known
+            and recorder.counts['/diagnostics'] >= watch.arrays
+            and recorder.counts['/sdof/regime'] > 0,
+            60.0), (recorder.counts, processes[0].stderr)
+        recorder.close()
+        for process in reversed(processes):
+            assert process.interrupt() == 0, process.stderr
+    finally:
+        for process in processes:
+            process.stop()
+        probe.close()
+    return bag
+
+
+@pytest.fixture(scope='module')
+def underdamped_bag(tmp_path_factory):
+    return record(tmp_path_factory.mktemp('underdamped'), 'mcap',
+                  UNDERDAMPED + ['-p', 'initial_position:=0.1'])
+
+
+def test_underdamped_recording_gives_back_the_model_within_one_percent(underdamped_bag):
+    report = report_of(underdamped_bag)
+    assert report['regime'] == 'underdamped'
+    for method in ('arx', 'log_decrement'):
+        estimate = report['methods'][method]
+        assert estimate['natural_frequency'] == pytest.approx(10.0, rel=0.01), method
+        assert estimate['damping_ratio'] == pytest.approx(0.05, rel=0.01), method
+        assert estimate['spread']['damping_ratio'] is not None
+    assert report['natural_frequency'] == pytest.approx(10.0, rel=0.01)
+    assert report['damping_ratio'] == pytest.approx(0.05, rel=0.01)
+    assert report['damped_frequency'] == pytest.approx(10.0 * math.sqrt(1 - 0.05 ** 2),
+                                                       rel=0.01)
+    assert report['log_decrement'] == pytest.approx(2 * math.pi * 0.05 / math.sqrt(1 - 0.0025),
+                                                    rel=0.01)
+    assert report['samples'] >= 800
+    assert report['sample_time'] == pytest.approx(0.01, rel=1e-9)
+    # Stored energy falls as exp(-2 zeta omega_n t) = exp(-t); in J, from the recorded m, k.
+    assert report['energy']['unit'] == 'J'
+    assert report['energy']['decay_rate'] == pytest.approx(1.0, rel=0.02)
+    diagnostics = report['diagnostics']
+    assert diagnostics['found'] and diagnostics['hardware_id'] == '/sdof_oscillator'
+    assert diagnostics['model']['damping_ratio'] == pytest.approx(0.05, rel=1e-12)
+    assert not diagnostics['mismatch'], diagnostics
+
+
+def test_the_table_says_the_same(underdamped_bag):
+    result = analyze(underdamped_bag)
+    assert result.returncode == 0, result.stderr
+    assert 'underdamped' in result.stdout
+    assert 'recorded model /sdof_oscillator' not in result.stdout  # the status name is used
+    assert 'agrees within 0.01' in result.stdout
+    assert 'MISMATCH' not in result.stdout
+
+
+def test_json_uses_the_key_names_of_describe(underdamped_bag, tmp_path):
+    model = tmp_path / 'model.yaml'
+    model.write_text('elements:\n  - {type: mass, value: 1.0}\n'
+                     '  - {type: spring, value: 100.0}\n  - {type: damper, value: 1.0}\n')
+    described = subprocess.run([str(BIN / 'describe'), str(model), '--json'],
+                               capture_output=True, text=True, timeout=60)
+    assert described.returncode == 0, described.stderr
+    described = json.loads(described.stdout)
+    report = report_of(underdamped_bag)
+    for key in ('natural_frequency', 'damping_ratio', 'damped_frequency', 'log_decrement'):
+        assert report[key] == pytest.approx(described[key], rel=0.01), key
+    assert report['regime'] == described['regime']
+
+
+def test_plot_is_a_png_with_four_panels(underdamped_bag, tmp_path):
+    from matplotlib import image
+    png = tmp_path / 'analysis.png'
+    result = analyze(underdamped_bag, '--plot', png)
+    assert result.returncode == 0, result.stderr
+    assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    pixels = image.imread(str(png))[:, :, :3]
+    height, width = pixels.shape[:2]
+    assert (height, width) == (800, 1200)
+    # Each quadrant holds a panel: drawn (non-white) pixels, and in more than one colour.
+    for rows in (slice(40, height // 2), slice(height // 2, height)):
+        for columns in (slice(0, width // 2), slice(width // 2, width)):
+            quadrant = pixels[rows, columns].reshape(-1, 3)
+            ink = quadrant[np.any(quadrant < 0.9, axis=1)]
+            assert len(ink) > 0.02 * len(quadrant)
+            assert len(np.unique(np.round(ink, 1), axis=0)) > 5
+
+
+def test_csv_exports_the_samples(underdamped_bag, tmp_path):
+    out = tmp_path / 'samples.csv'
+    report = report_of(underdamped_bag, '--csv', out)
+    with open(out, newline='') as stream:
+        rows = list(csv.reader(stream))
+    assert rows[0] == ['stamp_ns', 't', 'x', 'v', 'f', 'energy']
+    assert len(rows) == report['samples'] + 1
+    stamps = np.array([int(row[0]) for row in rows[1:]])
+    assert set(np.diff(stamps)) == {10_000_000}  # the simulation grid, 100 Hz
+    assert float(rows[1][1]) == 0.0
+
+
+def test_the_regime_topic_is_recorded(underdamped_bag):
+    from rosbags.highlevel import AnyReader
+    with AnyReader([underdamped_bag]) as reader:
+        connections = [c for c in reader.connections if c.topic == '/sdof/regime']
+        regimes = [reader.deserialize(raw, c.msgtype).data
+                   for c, _, raw in reader.messages(connections=connections)]
+    assert regimes == ['underdamped']
+
+
+def test_wrong_message_type_is_refused(underdamped_bag):
+    result = analyze(underdamped_bag, '--topic', '/sdof/regime')
+    assert result.returncode == 1
+    assert 'carries std_msgs/msg/String, not sensor_msgs/msg/JointState' in result.stderr
+    assert 'Traceback' not in result.stderr
+
+
+def test_overdamped_recording_sqlite3(tmp_path):
+    # m = 1, k = 1, c = 2.5: zeta = 1.25, poles -0.5 and -2 1/s.
+    bag = record(tmp_path, 'sqlite3', ['-p', 'mass:=1.0', '-p', 'stiffness:=1.0',
+                                       '-p', 'damping:=2.5', '-p', 'initial_position:=0.1'],
+                 messages=600, real_time_factor=2.0)
+    assert (bag / 'bag_sqlite3.db3').exists()
+    report = report_of(bag)
+    assert report['regime'] == 'overdamped'
+    assert report['damping_ratio'] == pytest.approx(1.25, rel=0.01)
+    assert sorted(pole[0] for pole in report['poles']) == pytest.approx([-2.0, -0.5], rel=0.01)
+    assert 'error' in report['methods']['log_decrement']
+    assert not report['diagnostics']['mismatch']
+
+
+def test_undamped_recording(tmp_path):
+    bag = record(tmp_path, 'mcap', ['-p', 'mass:=1.0', '-p', 'stiffness:=100.0',
+                                    '-p', 'damping:=0.0', '-p', 'initial_position:=0.1'])
+    report = report_of(bag)
+    assert report['regime'] == 'undamped'
+    assert report['stability'] == 'marginally_stable'
+    assert report['natural_frequency'] == pytest.approx(10.0, rel=1e-6)
+    assert abs(report['methods']['log_decrement']['damping_ratio']) < 1e-6
+    assert not report['diagnostics']['mismatch']
+
+
+def test_a_force_step_identifies_mass_stiffness_and_damping(tmp_path):
+    # At rest, then a force of 2 N held for ever: x settles at F/k = 0.02 m.
+    def push(probe):
+        publisher = probe.node.create_publisher(Float64, '/sdof/force', 10)
+        assert probe.spin_until(lambda: publisher.get_subscription_count() > 0, 30.0)
+        probe.spin_for(0.2)
+        publisher.publish(Float64(data=2.0))
+
+    bag = record(tmp_path, 'sqlite3', UNDERDAMPED + ['-p', 'force_timeout:=0.0'],
+                 messages=1000, during=push)
+    report = report_of(bag)
+    assert report['equivalent_mass'] == pytest.approx(1.0, rel=0.01)
+    assert report['equivalent_stiffness'] == pytest.approx(100.0, rel=0.01)
+    assert report['equivalent_damping'] == pytest.approx(1.0, rel=0.01)
+    # The motion after the step is free about the static deflection.
+    assert report['methods']['log_decrement']['damping_ratio'] == pytest.approx(0.05, rel=0.01)
+
+
+def test_a_model_that_disagrees_with_the_motion_is_flagged(tmp_path):
+    # The diagnostics node reports its own k = 150 while the oscillator runs k = 100.
+    bag = record(tmp_path, 'mcap', UNDERDAMPED + ['-p', 'initial_position:=0.1'],
+                 diagnostics_arguments=['-p', "target_node:=''", '-p', 'mass:=1.0',
+                                        '-p', 'stiffness:=150.0', '-p', 'damping:=1.0'])
+    report = report_of(bag)
+    assert report['diagnostics']['mismatch']
+    assert set(report['diagnostics']['mismatches']) == {'natural_frequency', 'damping_ratio'}
+    result = analyze(bag, '--fail-on-mismatch')
+    assert result.returncode == 3
+    assert 'MISMATCH with sdof: /sdof_diagnostics' in result.stdout
+
+
+@pytest.fixture(scope='module')
+def simulated_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp('simulated') / 'long'
+    result = subprocess.run(
+        [str(BIN / 'simulate'), '--mass', '2', '--stiffness', '50', '--damping', '0.4',
+         '--initial-position', '0.05', '--duration', '300', '--rate', '100',
+         '--output', str(bag)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    return bag
+
+
+def test_long_bag_shows_progress_and_matches_the_model_closely(simulated_bag):
+    # 30001 messages: read with progress on standard error; exact samples, tight figures.
+    result = analyze(simulated_bag, '--json')
+    assert result.returncode == 0, result.stderr
+    assert 'analyze: read 30001 of 30001 messages (100 %)' in result.stderr
+    assert result.stderr.count('analyze: read') == 10
+    report = json.loads(result.stdout)
+    assert report['natural_frequency'] == pytest.approx(5.0, rel=1e-9)
+    assert report['damping_ratio'] == pytest.approx(0.4 / (2 * 10.0), rel=1e-9)
+    assert not report['diagnostics']['found']
+    assert 'analyze: read' not in analyze(simulated_bag, '--quiet').stderr
+
+
+def test_mcap_file_itself_can_be_given(simulated_bag):
+    [mcap] = simulated_bag.glob('*.mcap')
+    assert report_of(mcap)['natural_frequency'] == pytest.approx(5.0, rel=1e-9)
+
+
+@pytest.mark.parametrize('arguments, message', [
+    (['{tmp}/nothing'], 'no such bag'),
+    (['{bag}', '--topic', '/nope'],
+     'no topic /nope; the bag has: /sdof/state (sensor_msgs/msg/JointState)'),
+    (['{bag}', '--joint', 'elbow'], "no joint 'elbow' in /sdof/state; its joints: sdof"),
+    (['{tmp}/junk.mcap'], 'not a readable rosbag2'),
+    (['{rest}'], 'too little motion to identify anything'),
+])
+def test_errors_say_what_is_wrong(simulated_bag, tmp_path, arguments, message):
+    (tmp_path / 'junk.mcap').write_text('not a bag')
+    rest = tmp_path / 'rest'
+    if '{rest}' in arguments:  # at rest at the equilibrium, no force: nothing moves
+        made = subprocess.run([str(BIN / 'simulate'), '--mass', '1', '--stiffness', '1',
+                               '--duration', '1', '--output', str(rest)],
+                              capture_output=True, text=True, timeout=60)
+        assert made.returncode == 0, made.stderr
+    arguments = [a.format(tmp=tmp_path, bag=simulated_bag, rest=rest) for a in arguments]
+    result = analyze(*arguments)
+    assert result.returncode == 1
+    assert message in result.stderr
+    assert result.stderr.count('\n') == 1 and result.stderr.startswith('error: ')
