@@ -14,7 +14,9 @@
 
 """The run-a-node main loop shared by the executables."""
 
+import signal
 import sys
+import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -43,6 +45,9 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         The process exit status: 0, or 2 when a parameter given at start-up breaks its rule.
 
     """
+    if threading.current_thread() is threading.main_thread():
+        # Installed before rclpy.init, so rclpy's own SIGINT handler chains to it.
+        signal.signal(signal.SIGINT, _on_first_interrupt)
     rclpy.init(args=args)
     nodes = []
     try:
@@ -64,6 +69,7 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         if rclpy.ok():
             raise
     finally:
+        _ignore_further_interrupts()
         for node in reversed(nodes):
             stop = getattr(node, 'stop', None)
             if stop is not None:
@@ -71,3 +77,22 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def _on_first_interrupt(signum, frame):
+    _ignore_further_interrupts()
+    raise KeyboardInterrupt
+
+
+def _ignore_further_interrupts():
+    """
+    Let the tear-down finish even if Ctrl-C comes again.
+
+    A terminal's Ctrl-C reaches every process of the foreground group, and `ros2 launch` then
+    forwards its own SIGINT to its children: a node gets two, often within a millisecond, the
+    second while the first unwinds. The process is on its way out, so Ctrl-C stays ignored
+    until it exits: restoring the handler would let a late one kill the interpreter as it
+    finalizes (status -2).
+    """
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)

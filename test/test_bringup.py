@@ -15,6 +15,10 @@
 """The bringup executable, as `make run` starts it."""
 
 from pathlib import Path
+import signal
+import time
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULTS = str(ROOT / 'config' / 'default.yaml')
@@ -34,4 +38,21 @@ def test_bringup_stops_cleanly_on_ctrl_c(launch, probe):
     process = launch('bringup', ros_arguments=['--params-file', DEFAULTS])
     assert probe.spin_until(lambda: 't=' in process.stdout, 30.0), process.stderr
     assert process.interrupt() == 0
+    assert 'Traceback' not in process.stderr, process.stderr
+
+
+@pytest.mark.parametrize('executable', ['oscillator', 'diagnostics', 'bringup'])
+@pytest.mark.parametrize('gap', [0.001, 0.05])
+def test_a_second_ctrl_c_during_shutdown_is_still_clean(launch, probe, executable, gap):
+    # A terminal's Ctrl-C reaches the node directly and `ros2 launch` forwards another one
+    # right after: the second lands while the node tears down.
+    process = launch(executable, ros_arguments=['--params-file', DEFAULTS])
+    assert probe.spin_until(lambda: any(
+        name in ('sdof_oscillator', 'sdof_diagnostics') for name in probe.node.get_node_names()),
+        30.0), process.stderr
+    process.process.send_signal(signal.SIGINT)
+    time.sleep(gap)
+    if process.process.poll() is None:
+        process.process.send_signal(signal.SIGINT)
+    assert process.wait(timeout=20.0) == 0, process.stderr
     assert 'Traceback' not in process.stderr, process.stderr
