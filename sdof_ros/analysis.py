@@ -173,7 +173,8 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
         energy = 0.5 * v * v + 0.5 * arx.stiffness_per_mass * y * y
         energy_unit = 'J/kg'
     period = 2.0 * math.pi / ch.damped_frequency if ch.damped_frequency else None
-    rate, loss = energy_decay(t, energy, period)
+    # Only the free motion decays; before the last change of force the input feeds it.
+    rate, loss, fitted_start = energy_decay(t[start:], energy[start:], period)
 
     report = {
         'bag': recording.path,
@@ -205,7 +206,8 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
         },
         'method_spread': _method_spread(arx.estimate, decrement),
         'energy': {'unit': energy_unit, 'initial': float(energy[0]),
-                   'final': float(energy[-1]), 'decay_rate': rate, 'loss_per_cycle': loss},
+                   'final': float(energy[-1]), 'decay_rate': rate, 'loss_per_cycle': loss,
+                   'free_from': float(t[start]), 'fitted_at_free_from': fitted_start},
     }
     report['diagnostics'] = compare(report, status, coefficient_sets, mismatch_tolerance)
     return Analysis(recording=recording, times=t, velocity=v, force=f, equilibrium=equilibrium,

@@ -102,9 +102,11 @@ def plot(analysis, path):
     unit = report['energy']['unit']
     energy.plot(t, analysis.energy, color='tab:green', linewidth=1.0, label='recorded')
     rate = report['energy']['decay_rate']
-    if rate is not None and np.any(analysis.energy > 0.0):
-        energy.plot(t, analysis.energy[0] * np.exp(-rate * t), color='tab:red', linestyle='--',
-                    linewidth=1.0, label=f'exp(-{rate:.4g} t)')
+    if rate is not None:
+        free = t >= report['energy']['free_from']
+        energy.plot(t[free], report['energy']['fitted_at_free_from'] * np.exp(
+            -rate * (t[free] - t[free][0])), color='tab:red', linestyle='--', linewidth=1.0,
+            label=f'fit exp(-{rate:.4g} t)')
         if np.all(analysis.energy > 0.0) and rate > 0.0:
             energy.set_yscale('log')
     energy.set(title='stored energy', xlabel='time t (s)', ylabel=f'energy ({unit})')

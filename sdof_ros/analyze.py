@@ -87,6 +87,12 @@ def _number(value, unit='', spread=None):
     return text + (f' {unit}' if unit else '')
 
 
+def _estimate_cell(method, key, unit):
+    if 'error' in method:
+        return '-'
+    return _number(method[key], unit, method['spread'].get(key))
+
+
 def table(report):
     """Return the human-readable summary of a report."""
     arx = report['methods']['arx']
@@ -104,10 +110,7 @@ def table(report):
                              ('damping_ratio', 'damping ratio', ''),
                              ('damped_frequency', 'damped frequency', 'rad/s'),
                              ('log_decrement', 'log decrement', '')):
-        spread = (lambda m: m.get('spread', {}).get(key))
-        rows.append((label, _number(arx[key], unit, spread(arx)),
-                     _number(decrement.get(key), unit, spread(decrement))
-                     if 'error' not in decrement else '-',
+        rows.append((label, _estimate_cell(arx, key, unit), _estimate_cell(decrement, key, unit),
                      _number(model.get(key), unit) if diagnostics['found'] else '-'))
     rows.append(('regime', report['regime'], '', model.get('regime', '-')))
     widths = [max(len(row[i]) for row in rows) for i in range(4)]

@@ -340,16 +340,18 @@ def fit_decrement(times, displacement):
 
 def energy_decay(times, energy, period=None):
     """
-    Return (decay_rate in 1/s, fraction lost per period) from a least-squares fit of ln E(t).
+    Fit ln E(t) by least squares; return (decay rate in 1/s, fraction lost per period, E(t_0)).
 
     For a lightly damped oscillator E falls as exp(-2 zeta omega_n t) on average. Samples with
-    no stored energy are left out. The fraction is None without a period.
+    no stored energy are left out. The fraction is None without a period; all three are None
+    with fewer than two samples that store energy. E(t_0) is the fitted line's value at the
+    first sample, for drawing it.
     """
     t, e = np.asarray(times, dtype=float), np.asarray(energy, dtype=float)
     keep = e > 0.0
     if np.count_nonzero(keep) < 2:
-        return None, None
-    slope, _ = np.polyfit(t[keep], np.log(e[keep]), 1)
+        return None, None, None
+    slope, intercept = np.polyfit(t[keep] - t[0], np.log(e[keep]), 1)
     rate = -float(slope)
     loss = None if period is None else 1.0 - math.exp(-rate * period)
-    return rate, loss
+    return rate, loss, math.exp(float(intercept))

@@ -109,7 +109,7 @@ def test_energy_of_light_damping_decays_at_twice_zeta_omega():
     t = np.arange(8001) / 1000.0
     x = free_response(m, k, c, 0.1, 0.0)(t)
     v = np.gradient(x, t)
-    rate, loss = energy_decay(t, 0.5 * m * v * v + 0.5 * k * x * x, 2 * math.pi / 9.9875)
+    rate, loss, _ = energy_decay(t, 0.5 * m * v * v + 0.5 * k * x * x, 2 * math.pi / 9.9875)
     assert rate == pytest.approx(2 * 0.05 * 10.0, rel=1e-2)
     assert loss == pytest.approx(1.0 - math.exp(-2 * 0.3146), rel=1e-2)
 
