@@ -39,13 +39,15 @@ from _harness import stop
 from _harness import table
 import numpy as np
 
-PUBLISHERS = ('oscillator', 'timer (SingleThreadedExecutor)', 'timer (EventsExecutor)')
+PUBLISHERS = ('oscillator', 'timer (SingleThreadedExecutor)', 'timer (EventsExecutor)',
+              'sleeping thread (the floor)')
 
 
 def command(publisher, rate, duration):
     if publisher == 'oscillator':
         return [BIN / 'oscillator', '--ros-args', '-p', f'rate:={rate}']
-    executor = 'events' if 'Events' in publisher else 'single'
+    executor = ('events' if 'Events' in publisher
+                else 'thread' if 'thread' in publisher else 'single')
     return [BIN / 'python', HERE / 'timer_publisher.py', '--rate', str(rate),
             '--executor', executor, '--duration', str(duration + 6.0)]
 

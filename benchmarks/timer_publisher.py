@@ -13,9 +13,13 @@
 # limitations under the License.
 
 """
-The baseline: a minimal rclpy timer that steps the same exact model and publishes JointState.
+The baselines: minimal publishers that step the same exact model and publish JointState.
 
-    python timer_publisher.py --rate 1000 --executor single|events --duration 30
+    python timer_publisher.py --rate 1000 --executor single|events|thread --duration 30
+
+single and events: an rclpy timer on that executor. thread: the floor under any sleeping
+publisher, a thread that sleeps to each deadline and publishes the pre-serialized state (as the
+oscillator does) while the main thread spins the executor, with nothing else.
 
 After --duration seconds it prints one JSON line: messages published, seconds, and how late
 each timer callback ran against its ideal schedule (first callback + k / rate), in us.
@@ -23,6 +27,7 @@ each timer callback ran against its ideal schedule (first callback + k / rate), 
 
 import argparse
 import json
+import threading
 import time
 
 import numpy as np
@@ -31,6 +36,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
 from sdof_ros.integrator import ExactIntegrator
+from sdof_ros.state_message import StateSerializer
 from sdof_ros.system import SdofSystem
 from sensor_msgs.msg import JointState
 
@@ -39,7 +45,7 @@ def main():
     """Publish until Ctrl-C, then print the summary."""
     parser = argparse.ArgumentParser()
     parser.add_argument('--rate', type=float, default=1000.0)
-    parser.add_argument('--executor', choices=('single', 'events'), default='single')
+    parser.add_argument('--executor', choices=('single', 'events', 'thread'), default='single')
     parser.add_argument('--duration', type=float, default=30.0)
     options = parser.parse_args()
     rclpy.init()
@@ -61,7 +67,29 @@ def main():
         message.position, message.velocity, message.effort = [q], [v], [0.0]
         publisher.publish(message)
 
-    node.create_timer(period, on_timer)
+    serializer = StateSerializer('sdof')
+    stop = threading.Event()
+
+    def paced():
+        start = time.monotonic()
+        k = 0
+        while not stop.is_set():
+            delay = start + k * period - time.monotonic()
+            if delay > 0.0:
+                time.sleep(delay)
+            lateness.append(time.monotonic() - (start + k * period))
+            q, v = integrator.step()
+            stamp_ns = time.time_ns()
+            publisher.publish(serializer.serialize(stamp_ns // 10 ** 9, stamp_ns % 10 ** 9,
+                                                   q, v, 0.0))
+            k += 1
+
+    if options.executor == 'thread':
+        first.append(time.monotonic())
+        thread = threading.Thread(target=paced, daemon=True)
+        thread.start()
+    else:
+        node.create_timer(period, on_timer)
     executor = (EventsExecutor() if options.executor == 'events'
                 else SingleThreadedExecutor())
     executor.add_node(node)
@@ -74,6 +102,7 @@ def main():
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        stop.set()
         node.destroy_node()
         rclpy.try_shutdown()
     # Lateness against first + k / rate: a timer that drops calls falls further behind.

@@ -24,6 +24,11 @@ from rclpy.executors import ExternalShutdownException
 from sdof_ros.ros_parameters import ParameterStartupError
 
 
+# Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
+# thread must not wait that long behind an executor callback at its deadline.
+SWITCH_INTERVAL = 1e-4  # s
+
+
 def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     """
     Create nodes, spin them until Ctrl-C or shutdown, and tear down without a traceback.
@@ -45,6 +50,7 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         The process exit status: 0, or 2 when a parameter given at start-up breaks its rule.
 
     """
+    sys.setswitchinterval(SWITCH_INTERVAL)
     if threading.current_thread() is threading.main_thread():
         # Installed before rclpy.init, so rclpy's own SIGINT handler chains to it.
         signal.signal(signal.SIGINT, _on_first_interrupt)

@@ -42,6 +42,7 @@ from sdof_ros.node_runner import run_nodes
 from sdof_ros.ros_parameters import ParameterGate
 from sdof_ros.sim_clock import Pacer
 from sdof_ros.sim_clock import SimulationClock
+from sdof_ros.state_message import StateSerializer
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
@@ -53,6 +54,8 @@ IMPULSE_TOPIC = 'sdof/impulse'
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
 PAUSED_POLL_PERIOD = 0.02  # s
+# Waits up to this long sleep outright: a change of pacing is then seen within 5 ms anyway.
+SHORT_WAIT = 0.005  # s
 # The lock is released between batches, so parameters and services are served even when the
 # loop runs flat out (real_time_factor 0) or is catching up.
 MAX_STEPS_PER_BATCH = 1000
@@ -96,10 +99,9 @@ class Oscillator(Node):
         self._sim_clock = SimulationClock(start_ns, values['rate'])
         self._real_time_factor = values['real_time_factor']
         self._pacer = Pacer(self._sim_clock.period)
-        # One message, updated in place each step: filling arrays and the stamp in place costs
-        # a fraction of building new ones, and publish() serialises it before returning.
-        self._message = JointState(name=[values['joint_name']], position=[0.0], velocity=[0.0],
-                                   effort=[0.0])
+        # The state is published as bytes serialized once and patched per step, a third of
+        # the cost of publishing a message object.
+        self._state_serializer = StateSerializer(values['joint_name'])
         self._clock_message = Clock()
         self._state_publisher = self.create_publisher(
             JointState, STATE_TOPIC, 10,
@@ -212,7 +214,7 @@ class Oscillator(Node):
         values = self._gate.values
         with self._lock:
             if 'joint_name' in changed:
-                self._message.name = [values['joint_name']]
+                self._state_serializer = StateSerializer(values['joint_name'])
             if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
                 self._integrator.set_system(system_from(values), 1.0 / values['rate'])
                 self._overflow_reported = False
@@ -343,7 +345,11 @@ class Oscillator(Node):
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
                         throttle_duration_sec=5.0)
-                if wait > 0.0:
+                if 0.0 < wait <= SHORT_WAIT:
+                    # Within a short wait a change can wait for the deadline anyway; a plain
+                    # sleep costs this VM a third less CPU than a timed Event.wait.
+                    time.sleep(wait)
+                elif wait > 0.0:
                     self._wake.wait(wait)
                     self._wake.clear()
                 else:
@@ -353,17 +359,15 @@ class Oscillator(Node):
                 raise
 
     def _publish(self, stamp_ns):
-        message = self._message
-        stamp = message.header.stamp
-        stamp.sec, stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+        seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
         position, velocity = self._integrator.position, self._integrator.velocity
-        message.position[0] = position
-        message.velocity[0] = velocity
         # The total external force at this stamp: excitation plus the held topic force.
-        message.effort[0] = self._integrator.excitation_force() + self._topic_force
-        self._state_publisher.publish(message)
+        effort = self._integrator.excitation_force() + self._topic_force
+        self._state_publisher.publish(self._state_serializer.serialize(
+            seconds, nanoseconds, position, velocity, effort))
         if self._clock_publisher is not None and self._gate.values['publish_clock']:
-            self._clock_message.clock = stamp
+            clock = self._clock_message.clock
+            clock.sec, clock.nanosec = seconds, nanoseconds
             self._clock_publisher.publish(self._clock_message)
         if not self._overflow_reported and not (math.isfinite(position)
                                                 and math.isfinite(velocity)):
