@@ -31,7 +31,7 @@ run: $(INSTALLED)
 test: $(INSTALLED)
 	$(VENV_PYTHON) -m pytest test
 
-# The benchmark suite (about 12 minutes): figures for docs/benchmarks.md, not pass/fail.
+# The benchmark suite (about 15 minutes): figures for docs/benchmarks.md, not pass/fail.
 bench: $(INSTALLED)
 	$(VENV_PYTHON) benchmarks/bench_sleep.py
 	$(VENV_PYTHON) benchmarks/bench_integrator.py

@@ -24,6 +24,7 @@ from typing import Optional
 
 import numpy as np
 
+from sdof_ros.identification import consecutive
 from sdof_ros.identification import DEFAULT_DAMPING_TOLERANCE
 from sdof_ros.identification import energy_decay
 from sdof_ros.identification import fit_arx
@@ -84,9 +85,10 @@ def model_status(recording):
         matching = statuses
     if not matching:
         return None, 0
+    latest = max(matching, key=lambda s: s.stamp_ns)
     coefficient_sets = {tuple(s.values.get(key) for key in ('mass', 'stiffness', 'damping'))
-                        for s in matching}
-    return max(matching, key=lambda s: s.stamp_ns), len(coefficient_sets)
+                        for s in matching if s.hardware_id == latest.hardware_id}
+    return latest, len(coefficient_sets)
 
 
 def _estimate_dict(estimate):
@@ -143,7 +145,7 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
     f = recording.effort if recording.effort is not None else np.zeros_like(x)
     dt = sample_time(t)
     v = (recording.velocity if recording.velocity is not None
-         else np.gradient(x, t))
+         else np.gradient(x, t, edge_order=2))
     arx = fit_arx(t, x, f, damping_tolerance)
     ch = arx.characteristics
 
@@ -183,7 +185,7 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
         'samples': int(x.size),
         'sample_time': dt,
         'duration': float(t[-1] - t[0]),
-        'gaps': int(np.count_nonzero(np.abs(np.diff(t) - dt) > max(2e-9, 1e-3 * dt))),
+        'gaps': int(np.count_nonzero(~consecutive(t, dt))),
         'natural_frequency': ch.natural_frequency,
         'natural_frequency_hz': ch.natural_frequency_hz,
         'damping_ratio': ch.damping_ratio,
