@@ -54,8 +54,6 @@ IMPULSE_TOPIC = 'sdof/impulse'
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
 PAUSED_POLL_PERIOD = 0.02  # s
-# Waits up to this long sleep outright: a change of pacing is then seen within 5 ms anyway.
-SHORT_WAIT = 0.005  # s
 # The lock is released between batches, so parameters and services are served even when the
 # loop runs flat out (real_time_factor 0) or is catching up.
 MAX_STEPS_PER_BATCH = 1000
@@ -345,11 +343,7 @@ class Oscillator(Node):
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
                         throttle_duration_sec=5.0)
-                if 0.0 < wait <= SHORT_WAIT:
-                    # Within a short wait a change can wait for the deadline anyway; a plain
-                    # sleep costs this VM a third less CPU than a timed Event.wait.
-                    time.sleep(wait)
-                elif wait > 0.0:
+                if wait > 0.0:
                     self._wake.wait(wait)
                     self._wake.clear()
                 else:

@@ -144,3 +144,15 @@ def test_rate_change_and_reset_to_the_initial_condition(launch, probe):
                 if (m.position[0], m.velocity[0]) == (0.3, -0.2)]
     assert len(restarts) == 1  # exactly the initial condition, at one stamp
     assert process.interrupt() == 0
+
+
+def test_joint_name_changes_at_runtime(oscillator, probe):
+    _, recorder = oscillator
+    [result] = probe.set_parameters('/sdof_oscillator', {'joint_name': 'renamed joint ü'})
+    assert result.successful, result.reason
+    assert probe.spin_until(lambda: recorder.messages[-1].name == ['renamed joint ü'], 10.0)
+    renamed = next(i for i, m in enumerate(recorder.messages) if m.name == ['renamed joint ü'])
+    # The motion goes on across the rename: one stamp grid, and the closed form throughout.
+    stamps = [stamp_ns(m) for m in recorder.messages]
+    assert set(b - a for a, b in zip(stamps, stamps[1:])) == {PERIOD_NS}
+    assert_free_motion(recorder.messages[renamed - 3:], MASS, STIFFNESS, DAMPING)
