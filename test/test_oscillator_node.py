@@ -154,5 +154,5 @@ def test_joint_name_changes_at_runtime(oscillator, probe):
     renamed = next(i for i, m in enumerate(recorder.messages) if m.name == ['renamed joint ü'])
     # The motion goes on across the rename: one stamp grid, and the closed form throughout.
     stamps = [stamp_ns(m) for m in recorder.messages]
-    assert set(b - a for a, b in zip(stamps, stamps[1:])) == {PERIOD_NS}
+    assert {b - a for a, b in zip(stamps, stamps[1:])} == {PERIOD_NS}
     assert_free_motion(recorder.messages[renamed - 3:], MASS, STIFFNESS, DAMPING)
