@@ -313,3 +313,35 @@ def test_errors_say_what_is_wrong(simulated_bag, tmp_path, arguments, message):
     assert result.returncode == 1
     assert message in result.stderr
     assert result.stderr.count('\n') == 1 and result.stderr.startswith('error: ')
+
+
+def test_joint_chooses_one_of_several(tmp_path):
+    # A robot-style joint_states bag: 'base' stands still, 'spring' swings at 10 rad/s.
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import get_typestore
+    from rosbags.typesys import Stores
+    store = get_typestore(Stores.ROS2_JAZZY)
+    joint_state = store.types['sensor_msgs/msg/JointState']
+    header = store.types['std_msgs/msg/Header']
+    time_type = store.types['builtin_interfaces/msg/Time']
+    bag = tmp_path / 'joints'
+    with Writer(bag, version=8) as writer:
+        connection = writer.add_connection('/joint_states', joint_state.__msgtype__,
+                                           typestore=store)
+        for k in range(1001):
+            ns = k * 10_000_000
+            swing = 0.1 * math.exp(-0.5 * k / 100) * math.cos(9.987492177719888 * k / 100)
+            message = joint_state(
+                header=header(stamp=time_type(sec=ns // 10 ** 9, nanosec=ns % 10 ** 9),
+                              frame_id=''),
+                name=['base', 'spring'], position=np.array([0.0, swing]),
+                velocity=np.array([]), effort=np.array([]))
+            writer.write(connection, ns, store.serialize_cdr(message, joint_state.__msgtype__))
+    report = report_of(bag, '--topic', '/joint_states', '--joint', 'spring')
+    assert report['joint'] == 'spring'
+    assert report['natural_frequency'] == pytest.approx(10.0, rel=1e-6)
+    assert report['damping_ratio'] == pytest.approx(0.05, rel=1e-6)
+    assert report['energy']['unit'] == 'J/kg'  # no velocity recorded: differentiated
+    first_joint = analyze(bag, '--topic', '/joint_states')
+    assert first_joint.returncode == 1
+    assert 'too little motion' in first_joint.stderr
