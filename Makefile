@@ -38,7 +38,6 @@ bench: $(INSTALLED)
 	$(VENV_PYTHON) benchmarks/bench_offline.py
 	$(VENV_PYTHON) benchmarks/bench_latency.py
 	$(VENV_PYTHON) benchmarks/bench_rates.py
-	$(VENV_PYTHON) benchmarks/bench_spin.py
 
 clean:
 	rm -rf $(VENV) build install log .pytest_cache *.egg-info

@@ -65,11 +65,6 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'Simulated seconds per wall-clock second: 1 paces to the wall clock, N runs N '
                   'times faster, 0 runs as fast as the machine allows', minimum=0.0,
                   maximum=1000.0),
-    ParameterSpec('spin_margin', 0.0,
-                  'The last part of each wait for a step spent polling the clock instead of '
-                  'asleep: publish lateness falls to tens of microseconds where the system wakes '
-                  'threads late, at the cost of CPU (a whole core once it reaches the period)',
-                  unit='s', minimum=0.0, maximum=0.01),
     ParameterSpec('publish_clock', False,
                   'Publish rosgraph_msgs/Clock on /clock every step (simulation time from 0), '
                   'for nodes started with use_sim_time, as Gazebo does'),

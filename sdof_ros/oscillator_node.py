@@ -15,7 +15,6 @@
 """The oscillator node: integrates the equivalent SDOF model and publishes its state."""
 
 import math
-import os
 import threading
 import time
 
@@ -97,7 +96,6 @@ class Oscillator(Node):
         start_ns = 0 if values['publish_clock'] else self.get_clock().now().nanoseconds
         self._sim_clock = SimulationClock(start_ns, values['rate'])
         self._real_time_factor = values['real_time_factor']
-        self._spin_margin = values['spin_margin']
         self._pacer = Pacer(self._sim_clock.period)
         # The state is published as bytes serialized once and patched per step, a third of
         # the cost of publishing a message object.
@@ -227,7 +225,6 @@ class Oscillator(Node):
             if values['publish_clock'] and self._clock_publisher is None:
                 self._clock_publisher = self.create_publisher(Clock, '/clock', 10)
             self._held_force.timeout = values['force_timeout']
-            self._spin_margin = values['spin_margin']
 
     def _restart_pacing(self):
         # Called with the lock held; the stepping thread reads the factor only under it.
@@ -342,28 +339,18 @@ class Oscillator(Node):
                     self._pacer.mark_done(due)
                     wait = self._wait_time()
                     flat_out = self._real_time_factor == 0.0
-                    spin = 0.0 if self._paused or flat_out else self._spin_margin
-                    deadline = self._pacer.next_deadline()
                 if due > LATE_STEPS_WARNING and not flat_out:
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
                         throttle_duration_sec=5.0)
                 if wait > 0.0:
-                    woken = wait > spin and self._wake.wait(wait - spin)
+                    self._wake.wait(wait)
                     self._wake.clear()
-                    if spin > 0.0 and not woken:
-                        self._spin_until(deadline)
                 else:
                     time.sleep(0)  # running flat out: let the executor thread have the GIL
         except Exception:  # noqa: B902 - the context may be shut down under us on Ctrl-C
             if not self._stop_event.is_set() and self.context.ok():
                 raise
-
-    def _spin_until(self, deadline):
-        # Polls rather than sleeps. sched_yield releases the GIL on each turn, so the executor
-        # runs, without the timer slack a sleep(0) pays (tens of microseconds here).
-        while time.monotonic() < deadline and not self._wake.is_set():
-            os.sched_yield()
 
     def _publish(self, stamp_ns):
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
