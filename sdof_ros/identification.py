@@ -178,9 +178,7 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
     b2 = float(theta[3]) if varying else 0.0
 
     z_poles = _z_poles(a1, a2)
-    s_poles = tuple(complex(np.log(z)) / dt for z in z_poles)
-    stiffness_per_mass = float((s_poles[0] * s_poles[1]).real)
-    damping_per_mass = float(-(s_poles[0] + s_poles[1]).real)
+    s_poles, stiffness_per_mass, damping_per_mass = _continuous(z_poles, dt)
     ch = _modal(stiffness_per_mass, damping_per_mass, tolerance)
 
     dof = max(rows.size - design.shape[1], 1)
@@ -221,15 +219,19 @@ def _z_poles(a1, a2):
     return complex(first), complex(second)
 
 
+def _continuous(z_poles, dt):
+    """Return the poles s = ln(z)/dt, and k/m = s1 s2 and c/m = -(s1 + s2) they imply."""
+    s1, s2 = (complex(np.log(complex(z))) / dt for z in z_poles)
+    return (s1, s2), float((s1 * s2).real), float(-(s1 + s2).real)
+
+
 def _natural_and_ratio(a1, a2, dt):
     """Return (omega_n, zeta) of the continuous system behind a1, a2; NaN where undefined."""
-    roots = np.roots([1.0, -a1, -a2]).astype(complex)
-    s = np.log(roots) / dt
-    stiffness_per_mass = (s[0] * s[1]).real
+    _, stiffness_per_mass, damping_per_mass = _continuous(np.roots([1.0, -a1, -a2]), dt)
     if not stiffness_per_mass > 0.0:
         return math.nan, math.nan
     omega = math.sqrt(stiffness_per_mass)
-    return omega, -(s[0] + s[1]).real / (2.0 * omega)
+    return omega, damping_per_mass / (2.0 * omega)
 
 
 def _spreads(a1, a2, dt, covariance):
