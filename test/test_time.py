@@ -67,8 +67,14 @@ def test_clock_is_followed_by_a_use_sim_time_node(launch, probe):
         assert probe.spin_until(lambda: len(clocks.messages) > 20, 30.0), process.stderr
         assert probe.spin_until(lambda: follower.get_clock().now().nanoseconds > 0, 10.0)
         now_ns = follower.get_clock().now().nanoseconds
-        published = {m.clock.sec * 10 ** 9 + m.clock.nanosec for m in clocks.messages}
-        assert now_ns in published          # the follower's time is a published /clock value
+
+        def published_ns():
+            return {m.clock.sec * 10 ** 9 + m.clock.nanosec for m in clocks.messages}
+
+        # The follower's time is a published /clock value. Its own subscription may have taken
+        # that message before the recorder's callback ran, so let the recorder catch up.
+        assert probe.spin_until(lambda: now_ns in published_ns(), 5.0), now_ns
+        published = published_ns()
         assert now_ns % 10_000_000 == 0      # on the 100 Hz grid that starts at 0
         # Simulation time starts at 0 and the state stamps are the clock's.
         assert stamp_ns(states.messages[0]) < 100 * 10 ** 9
