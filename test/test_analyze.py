@@ -287,6 +287,13 @@ def test_long_bag_shows_progress_and_matches_the_model_closely(simulated_bag):
     assert 'analyze: read' not in analyze(simulated_bag, '--quiet').stderr
 
 
+def test_damping_tolerance_decides_what_counts_as_undamped(simulated_bag):
+    # zeta = 0.02: underdamped by default (tolerance 1e-3), undamped within 0.05.
+    assert report_of(simulated_bag, '--quiet')['regime'] == 'underdamped'
+    loose = report_of(simulated_bag, '--quiet', '--damping-tolerance', '0.05')
+    assert (loose['regime'], loose['damping_ratio']) == ('undamped', 0.0)
+
+
 def test_mcap_file_itself_can_be_given(simulated_bag):
     [mcap] = simulated_bag.glob('*.mcap')
     assert report_of(mcap)['natural_frequency'] == pytest.approx(5.0, rel=1e-9)
