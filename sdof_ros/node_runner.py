@@ -54,11 +54,13 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     if threading.current_thread() is threading.main_thread():
         # Installed before rclpy.init, so rclpy's own SIGINT handler chains to it.
         signal.signal(signal.SIGINT, _on_first_interrupt)
-    rclpy.init(args=args)
     nodes = []
     try:
-        nodes = make_nodes()
+        rclpy.init(args=args)
+        # Made before the nodes, so that an early Ctrl-C rarely lands inside its constructor:
+        # an executor interrupted half way complains again when it is collected.
         executor = executor or rclpy.executors.SingleThreadedExecutor()
+        nodes = make_nodes()
         for node in nodes:
             executor.add_node(node)
         if on_start is not None:

@@ -85,12 +85,18 @@ def test_held_force_drives_the_exact_forced_response_then_times_out(plant, probe
 
 def test_bad_force_messages_are_dropped_with_a_warning(plant, probe):
     process, states, force, _ = plant
-    for value in (math.nan, math.inf, 1e12):
-        force.publish(Float64(data=value))
+
+    def send_bad_forces():
+        # Sent again until heard: a reader matched moments ago may miss the first ones.
+        for value in (math.nan, math.inf, 1e12):
+            force.publish(Float64(data=value))
+        probe.spin_for(0.1)
+        return 'dropped a message on sdof/force' in process.stderr
+
+    assert any(send_bad_forces() for _ in range(50)), process.stderr
     count = len(states)
     assert probe.spin_until(lambda: len(states) > count + 20, 5.0)
     assert all(s.effort[0] == 0.0 and math.isfinite(s.position[0]) for s in states)
-    assert 'dropped a message on sdof/force' in process.stderr
 
 
 def test_impulse_is_a_velocity_jump_of_i_over_m(plant, probe):
