@@ -23,16 +23,31 @@ shell does.
 """
 
 import importlib
+import signal
 
 
 def _run(module_name):
+    interrupted = []
+
+    def on_interrupt(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_interrupt)
     try:
         module = importlib.import_module(module_name)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, ImportError):
+        # rclpy's C extension reports a Ctrl-C during its initialisation as an ImportError.
+        if not interrupted:
+            raise
+        # A second Ctrl-C (ros2 launch forwards one) must not kill the exit itself.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         return 0
+    signal.signal(signal.SIGINT, previous)
     try:
         return module.main()
     except KeyboardInterrupt:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         return 130
 
 
