@@ -48,6 +48,8 @@ class Analysis:
     times: np.ndarray
     velocity: np.ndarray
     force: np.ndarray
+    # The index from which the force stays constant: the motion after it is free.
+    free_start: int
     equilibrium: float
     energy: np.ndarray
     arx: object
@@ -212,8 +214,9 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
                    'free_from': float(t[start]), 'fitted_at_free_from': fitted_start},
     }
     report['diagnostics'] = compare(report, status, coefficient_sets, mismatch_tolerance)
-    return Analysis(recording=recording, times=t, velocity=v, force=f, equilibrium=equilibrium,
-                    energy=energy, arx=arx, decrement=decrement, report=report)
+    return Analysis(recording=recording, times=t, velocity=v, force=f, free_start=start,
+                    equilibrium=equilibrium, energy=energy, arx=arx, decrement=decrement,
+                    report=report)
 
 
 def identified_coefficients(arx):

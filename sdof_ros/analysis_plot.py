@@ -18,8 +18,6 @@ import math
 
 import numpy as np
 
-from sdof_ros.identification import free_segment
-
 
 def fitted_free_response(analysis):
     """
@@ -29,7 +27,7 @@ def fitted_free_response(analysis):
     +-A exp(sigma t) exists where the poles are complex.
     """
     t, x, v = analysis.times, analysis.recording.position, analysis.velocity
-    start = free_segment(analysis.force)
+    start = analysis.free_start
     tau = t[start:] - t[start]
     y0, v0 = x[start] - analysis.equilibrium, v[start]
     s1, s2 = analysis.arx.s_poles

@@ -17,13 +17,12 @@
 from dataclasses import dataclass
 from dataclasses import field
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional
 
 import numpy as np
 
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
-STRING = 'std_msgs/msg/String'
 
 
 class RecordingError(ValueError):
@@ -58,7 +57,6 @@ class Recording:
     velocity: Optional[np.ndarray]
     effort: Optional[np.ndarray]
     statuses: List[Status] = field(default_factory=list)
-    regimes: List[Tuple[int, str]] = field(default_factory=list)
 
     @property
     def times(self):
@@ -87,14 +85,9 @@ def _open(path):
     return reader
 
 
-def regime_topic_of(state_topic):
-    """Return the sdof/regime topic beside a state topic: /ns/sdof/state -> /ns/sdof/regime."""
-    return state_topic.rsplit('/', 1)[0] + '/regime'
-
-
 def read_recording(path, topic='/sdof/state', joint=None, progress=None):
     """
-    Read one joint's samples, and the recorded diagnostics and regime, from a bag.
+    Read one joint's samples, and the recorded diagnostics, from a bag.
 
     Parameters
     ----------
@@ -123,31 +116,27 @@ def read_recording(path, topic='/sdof/state', joint=None, progress=None):
         if topics[topic] != JOINT_STATE:
             raise RecordingError(
                 f'{path}: {topic} carries {topics[topic]}, not {JOINT_STATE}')
-        regime_topic = regime_topic_of(topic)
         wanted = [c for c in reader.connections
-                  if c.topic == topic or c.msgtype == DIAGNOSTIC_ARRAY
-                  or (c.topic == regime_topic and c.msgtype == STRING)]
+                  if c.topic == topic or c.msgtype == DIAGNOSTIC_ARRAY]
         total = sum(c.msgcount for c in wanted)
         state = _StateColumns(path, topic, joint)
-        statuses, regimes = [], []
+        statuses = []
         for count, (connection, log_time, raw) in enumerate(
                 reader.messages(connections=wanted), start=1):
             message = reader.deserialize(raw, connection.msgtype)
             if connection.topic == topic:
                 state.add(message, log_time)
-            elif connection.msgtype == DIAGNOSTIC_ARRAY:
+            else:
                 stamp = _stamp_ns(message.header) or log_time
                 statuses += [
                     Status(stamp, s.name, s.hardware_id, int(s.level),
                            {kv.key: kv.value for kv in s.values})
                     for s in message.status]
-            else:
-                regimes.append((log_time, message.data))
             if progress is not None:
                 progress(count, total)
     finally:
         reader.close()
-    return state.recording(statuses, regimes)
+    return state.recording(statuses)
 
 
 def _stamp_ns(header):
@@ -184,7 +173,7 @@ class _StateColumns:
         if self._has_effort:
             self._effort.append(message.effort[index])
 
-    def recording(self, statuses, regimes):
+    def recording(self, statuses):
         if not self._stamps:
             raise RecordingError(f'{self._path}: {self._topic} has no messages')
         stamps = np.array(self._stamps, dtype=np.int64)
@@ -197,4 +186,4 @@ class _StateColumns:
             stamps_ns=stamps[order], position=np.array(self._position)[order],
             velocity=np.array(self._velocity)[order] if self._has_velocity else None,
             effort=np.array(self._effort)[order] if self._has_effort else None,
-            statuses=statuses, regimes=regimes)
+            statuses=statuses)

@@ -261,6 +261,9 @@ def test_a_model_that_disagrees_with_the_motion_is_flagged(tmp_path):
     result = analyze(bag, '--fail-on-mismatch')
     assert result.returncode == 3
     assert 'MISMATCH with sdof: /sdof_diagnostics' in result.stdout
+    # omega_n differs by 22 %, zeta by 18 %: within a tolerance of 0.25 they agree.
+    loose = report_of(bag, '--tolerance', '0.25')['diagnostics']
+    assert (loose['mismatch'], loose['tolerance']) == (False, 0.25)
 
 
 @pytest.fixture(scope='module')
