@@ -34,9 +34,9 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
 from closed_forms import forced_closed_form  # noqa: E402, I100
-from sdof_ros.excitation import Excitation  # noqa: E402, I100
-from sdof_ros.integrator import ExactIntegrator  # noqa: E402
-from sdof_ros.system import SdofSystem  # noqa: E402
+from sdof_ros.physics.excitation import Excitation  # noqa: E402, I100
+from sdof_ros.physics.integrator import ExactIntegrator  # noqa: E402
+from sdof_ros.physics.system import SdofSystem  # noqa: E402
 
 X0, V0 = 0.01, -0.2
 W = 12.0

@@ -29,11 +29,11 @@ from _harness import table
 import numpy as np
 from scipy import signal
 
-from sdof_ros.excitation import Excitation
-from sdof_ros.integrator import discretize
-from sdof_ros.integrator import ExactIntegrator
-from sdof_ros.offline import simulate
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.excitation import Excitation
+from sdof_ros.physics.integrator import discretize
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.offline import exact_response
+from sdof_ros.physics.system import SdofSystem
 
 SYSTEM = SdofSystem(1.0, 100.0, 1.0)
 DT = 1e-3
@@ -89,7 +89,7 @@ def main():
             ('sdof_ros ExactIntegrator.step loop', 'exact',
              lambda: integrator_loop(n, excitation)),
             ('sdof_ros offline.simulate (with energy ledger)', 'exact',
-             lambda: simulate(SYSTEM, DT, n, 0.01, 0.0, excitation)),
+             lambda: exact_response(SYSTEM, DT, n, 0.01, 0.0, excitation)),
             ('plain Python loop, same recurrence', 'force held over each step (ZOH)',
              lambda: plain_loop(n, force)),
             ('scipy.signal.lsim', 'force linearly interpolated', lambda: lsim(n, force)),

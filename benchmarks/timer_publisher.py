@@ -35,9 +35,9 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
-from sdof_ros.integrator import ExactIntegrator
-from sdof_ros.state_message import StateSerializer
-from sdof_ros.system import SdofSystem
+from sdof_ros.nodes.state_message import StateSerializer
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.system import SdofSystem
 from sensor_msgs.msg import JointState
 
 

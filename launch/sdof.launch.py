@@ -26,8 +26,8 @@ from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
-from sdof_ros.launch_recording import recorder
-from sdof_ros.launch_recording import recording_arguments
+from sdof_ros.interface.bag_record import recorder
+from sdof_ros.interface.bag_record import recording_arguments
 
 
 def generate_launch_description():

@@ -28,8 +28,8 @@ import os
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch_ros.actions import Node
-from sdof_ros.launch_recording import recorder
-from sdof_ros.launch_recording import recording_arguments
+from sdof_ros.interface.bag_record import recorder
+from sdof_ros.interface.bag_record import recording_arguments
 
 NAMESPACES = ('left', 'right')
 

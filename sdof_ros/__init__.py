@@ -15,7 +15,18 @@
 """
 Virtual single-degree-of-freedom oscillator for ROS 2.
 
-The physics (:mod:`sdof_ros.system`, :mod:`sdof_ros.integrator`, :mod:`sdof_ros.regime`,
-:mod:`sdof_ros.parameters`, :mod:`sdof_ros.sim_clock`) imports no rclpy; the nodes wire
-parameters, topics and timers to it.
+The subpackages are the layers; data flows one way, parameters -> model -> integrator ->
+messages. Only :mod:`sdof_ros.nodes` imports rclpy.
+
+- :mod:`sdof_ros.physics`: the equivalent model, the exact integrator, regime and stability
+  (numpy, scipy).
+- :mod:`sdof_ros.analysis`: identification from a sampled motion, bag reading, the analysis
+  report and its plot (numpy, scipy, rosbags, matplotlib).
+- :mod:`sdof_ros.interface`: what the nodes expose, as plain data: the parameter tables and
+  their rules, topic and service names, model-file lookup, the `ros2 bag record` command.
+- :mod:`sdof_ros.realtime`: the stepping loop (simulation clock, pacing, backlog policy,
+  timing statistics) and the held external force, driven by an injectable clock.
+- :mod:`sdof_ros.nodes`: the rclpy shell: the oscillator and diagnostics nodes, bringup, the
+  parameter gate and the serialized state message.
+- :mod:`sdof_ros.tools`: the command lines describe, simulate and analyze.
 """

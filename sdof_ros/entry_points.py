@@ -53,29 +53,29 @@ def _run(module_name):
 
 def oscillator():
     """Run sdof_oscillator."""
-    return _run('sdof_ros.oscillator_node')
+    return _run('sdof_ros.nodes.oscillator')
 
 
 def diagnostics():
     """Run sdof_diagnostics."""
-    return _run('sdof_ros.diagnostics_node')
+    return _run('sdof_ros.nodes.diagnostics')
 
 
 def bringup():
     """Run oscillator and diagnostics in one process."""
-    return _run('sdof_ros.bringup')
+    return _run('sdof_ros.nodes.bringup')
 
 
 def describe():
     """Reduce a model file and explain the reduction."""
-    return _run('sdof_ros.describe')
+    return _run('sdof_ros.tools.describe')
 
 
 def simulate():
     """Simulate offline and write CSV or a rosbag2."""
-    return _run('sdof_ros.simulate')
+    return _run('sdof_ros.tools.simulate')
 
 
 def analyze():
     """Identify the oscillator recorded in a bag."""
-    return _run('sdof_ros.analyze')
+    return _run('sdof_ros.tools.analyze')

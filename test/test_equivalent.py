@@ -22,9 +22,9 @@ import sys
 
 import pytest
 
-from sdof_ros.equivalent import load_model
-from sdof_ros.equivalent import ModelError
-from sdof_ros.equivalent import reduce_model
+from sdof_ros.physics.equivalent import load_model
+from sdof_ros.physics.equivalent import ModelError
+from sdof_ros.physics.equivalent import reduce_model
 
 MODELS = Path(__file__).resolve().parents[1] / 'config' / 'models'
 G = 9.80665

@@ -21,9 +21,9 @@ from closed_forms import free_response
 import numpy as np
 import pytest
 
-from sdof_ros.excitation import Excitation
-from sdof_ros.integrator import ExactIntegrator
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.excitation import Excitation
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.system import SdofSystem
 
 STEPS = 100_000
 TOLERANCE = 1e-9  # max |x - x_exact| over 1e5 steps, relative to max |x_exact|

@@ -19,9 +19,9 @@ import math
 import numpy as np
 import pytest
 
-from sdof_ros.integrator import discretize
-from sdof_ros.integrator import ExactIntegrator
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.integrator import discretize
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.system import SdofSystem
 
 TOLERANCE = 1e-9  # max |x - x_exact| over the run, relative to max |x_exact|
 

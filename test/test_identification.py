@@ -19,10 +19,10 @@ import math
 from closed_forms import free_response
 import numpy as np
 import pytest
-from sdof_ros.identification import energy_decay
-from sdof_ros.identification import fit_arx
-from sdof_ros.identification import fit_decrement
-from sdof_ros.identification import IdentificationError
+from sdof_ros.analysis.identification import energy_decay
+from sdof_ros.analysis.identification import fit_arx
+from sdof_ros.analysis.identification import fit_decrement
+from sdof_ros.analysis.identification import IdentificationError
 
 RATE = 200.0
 

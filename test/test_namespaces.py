@@ -22,8 +22,8 @@ A launch Node with namespace:=robot and params_file:=F runs the executable with
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray
-from sdof_ros.launch_recording import record_command
-from sdof_ros.launch_recording import topics
+from sdof_ros.interface.bag_record import record_command
+from sdof_ros.interface.bag_record import topics
 from sensor_msgs.msg import JointState
 import yaml
 

@@ -18,10 +18,10 @@ import math
 
 import pytest
 
-from sdof_ros.node_parameters import check_oscillator
-from sdof_ros.node_parameters import DIAGNOSTICS_PARAMETERS
-from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
-from sdof_ros.parameters import validate
+from sdof_ros.interface.parameter_spec import validate
+from sdof_ros.interface.parameters import check_oscillator
+from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
+from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 
 SPECS = {spec.name: spec for spec in OSCILLATOR_PARAMETERS}
 DEFAULTS = {spec.name: spec.default for spec in OSCILLATOR_PARAMETERS}

@@ -20,7 +20,7 @@ import pytest
 import rclpy
 from rclpy.serialization import deserialize_message
 from rclpy.serialization import serialize_message
-from sdof_ros.state_message import StateSerializer
+from sdof_ros.nodes.state_message import StateSerializer
 from sensor_msgs.msg import JointState
 
 

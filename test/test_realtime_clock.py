@@ -16,8 +16,8 @@
 
 import pytest
 
-from sdof_ros.sim_clock import Pacer
-from sdof_ros.sim_clock import SimulationClock
+from sdof_ros.realtime.clock import Pacer
+from sdof_ros.realtime.clock import SimulationClock
 
 
 def test_stamps_are_exactly_uniform_for_a_round_rate():
@@ -69,5 +69,4 @@ def test_pacer_catches_up_late_steps_without_drift():
     pacer.mark_done(5)
     assert pacer.next_deadline() == pytest.approx(100.07)
     assert pacer.deadline(3) == pytest.approx(100.09)
-    assert pacer.lateness() == pytest.approx(0.0051)
     assert pacer.period == 0.01

@@ -51,7 +51,3 @@ class HeldForce:
         if self.timeout > 0.0 and now - self._received > self.timeout:
             return 0.0
         return self._value
-
-    def clear(self):
-        """Forget the held force."""
-        self._received = None

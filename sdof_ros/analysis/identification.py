@@ -33,9 +33,9 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from sdof_ros.regime import Characteristics
-from sdof_ros.regime import characterize
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.characteristics import Characteristics
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.system import SdofSystem
 
 # Relative tolerance on zeta = 0 and |zeta| = 1 when naming the regime the data show: an
 # estimate from data never lands exactly on 0 or 1.

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import math
 from typing import Optional, Tuple
 
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.system import SdofSystem
 
 STANDARD_GRAVITY = 9.80665  # m/s^2
 COORDINATES = {

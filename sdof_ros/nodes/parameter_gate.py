@@ -22,7 +22,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.parameter import Parameter
 
-from sdof_ros.parameters import validate
+from sdof_ros.interface.parameter_spec import validate
 
 _DOUBLE_MAX = sys.float_info.max
 _INT64_MIN, _INT64_MAX = -2 ** 63, 2 ** 63 - 1

@@ -21,6 +21,9 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import STATE_TOPIC
+
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
 
@@ -85,7 +88,7 @@ def _open(path):
     return reader
 
 
-def read_recording(path, topic='/sdof/state', joint=None, progress=None):
+def read_recording(path, topic=absolute(STATE_TOPIC), joint=None, progress=None):
     """
     Read one joint's samples, and the recorded diagnostics, from a bag.
 

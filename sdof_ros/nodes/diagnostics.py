@@ -26,19 +26,20 @@ from rclpy.qos import qos_profile_parameter_events
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 
-from sdof_ros.node_parameters import DIAGNOSTICS_PARAMETERS
-from sdof_ros.node_parameters import system_from
-from sdof_ros.node_runner import run_nodes
-from sdof_ros.regime import ASYMPTOTICALLY_STABLE
-from sdof_ros.regime import characterize
-from sdof_ros.regime import key_values
-from sdof_ros.regime import MARGINALLY_STABLE
-from sdof_ros.ros_parameters import ParameterGate
+from sdof_ros.interface.names import DIAGNOSTICS_NODE
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import REGIME_TOPIC
+from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
+from sdof_ros.interface.parameters import system_from
+from sdof_ros.nodes.parameter_gate import ParameterGate
+from sdof_ros.nodes.runner import run_nodes
+from sdof_ros.physics.characteristics import ASYMPTOTICALLY_STABLE
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.characteristics import key_values
+from sdof_ros.physics.characteristics import MARGINALLY_STABLE
 from std_msgs.msg import String
 
 COEFFICIENTS = ('mass', 'stiffness', 'damping')
-REGIME_TOPIC = 'sdof/regime'
-DIAGNOSTICS_TOPIC = '/diagnostics'
 PUBLISH_PERIOD = 1.0  # s, as diagnostic_updater publishes
 # Latched, so a subscriber that comes late still gets the current regime.
 REGIME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -73,7 +74,7 @@ class Diagnostics(Node):
     """
 
     def __init__(self, **kwargs):
-        super().__init__('sdof_diagnostics', **kwargs)
+        super().__init__(DIAGNOSTICS_NODE, **kwargs)
         self._gate = ParameterGate(self, DIAGNOSTICS_PARAMETERS, on_change=self._on_parameters)
         target = self._gate.values['target_node']
         self._diagnostics_publisher = self.create_publisher(

@@ -16,15 +16,15 @@
 
 import numpy as np
 
-from sdof_ros.excitation import Excitation
-from sdof_ros.excitation import EXCITATION_TYPES
-from sdof_ros.excitation import WAVEFORMS
-from sdof_ros.integrator import discretize
-from sdof_ros.parameters import node_name_or_empty
-from sdof_ros.parameters import non_empty
-from sdof_ros.parameters import ParameterSpec
-from sdof_ros.regime import DEFAULT_CRITICAL_TOLERANCE
-from sdof_ros.system import SdofSystem
+from sdof_ros.interface.parameter_spec import node_name_or_empty
+from sdof_ros.interface.parameter_spec import non_empty
+from sdof_ros.interface.parameter_spec import ParameterSpec
+from sdof_ros.physics.characteristics import DEFAULT_CRITICAL_TOLERANCE
+from sdof_ros.physics.excitation import Excitation
+from sdof_ros.physics.excitation import EXCITATION_TYPES
+from sdof_ros.physics.excitation import WAVEFORMS
+from sdof_ros.physics.integrator import discretize
+from sdof_ros.physics.system import SdofSystem
 
 MAX_RATE_HZ = 100000.0
 MAX_HARMONICS = 100

@@ -26,13 +26,14 @@ import rclpy
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from sdof_ros.diagnostics_node import Diagnostics
-from sdof_ros.diagnostics_node import DIAGNOSTICS_TOPIC
-from sdof_ros.diagnostics_node import REGIME_QOS
-from sdof_ros.diagnostics_node import REGIME_TOPIC
-from sdof_ros.node_runner import run_nodes
-from sdof_ros.oscillator_node import Oscillator
-from sdof_ros.oscillator_node import STATE_TOPIC
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import READOUT_NODE
+from sdof_ros.interface.names import REGIME_TOPIC
+from sdof_ros.interface.names import STATE_TOPIC
+from sdof_ros.nodes.diagnostics import Diagnostics
+from sdof_ros.nodes.diagnostics import REGIME_QOS
+from sdof_ros.nodes.oscillator import Oscillator
+from sdof_ros.nodes.runner import run_nodes
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -45,7 +46,7 @@ class Readout(Node):
     """Node sdof_readout: prints t, x, dx/dt, regime and damping ratio once a second."""
 
     def __init__(self, out=sys.stdout, **kwargs):
-        super().__init__('sdof_readout', **kwargs)
+        super().__init__(READOUT_NODE, **kwargs)
         self._out = out
         self._state = None
         self._first_stamp = None

@@ -76,11 +76,6 @@ class Characteristics:
         """Return the regime and stability in words, for people."""
         return f'{_REGIME_WORDS[self.regime]}; {self.stability.replace("_", " ")}'
 
-    @property
-    def is_stable(self):
-        """Return True when every free motion decays."""
-        return self.stability == ASYMPTOTICALLY_STABLE
-
 
 def _real_roots(mass, damping, stiffness):
     """Return the real roots of m s^2 + c s + k (discriminant >= 0), free of cancellation."""

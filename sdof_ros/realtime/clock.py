@@ -56,11 +56,6 @@ class SimulationClock:
         self._ns_numerator = NANOSECONDS_PER_SECOND * rate.denominator
         self._ns_denominator = rate.numerator
 
-    def reset(self, start_ns):
-        """Start the grid again at another time."""
-        self._origin_ns = int(start_ns)
-        self.steps = 0
-
     def stamp_ns(self, steps=None):
         """Return the stamp of step k (default: the current step), in ns."""
         k = self.steps if steps is None else steps
@@ -115,7 +110,3 @@ class Pacer:
     def next_deadline(self):
         """Return the monotonic time of the next step not yet run."""
         return self._start + (self.deadlines_met + 1) * self._period
-
-    def lateness(self):
-        """Return how late (s) the step being run now is against its deadline."""
-        return self._now() - (self._start + self.deadlines_met * self._period)

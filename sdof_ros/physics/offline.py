@@ -16,24 +16,24 @@
 
 import numpy as np
 
-from sdof_ros.integrator import ExactIntegrator
+from sdof_ros.physics.integrator import ExactIntegrator
 
-COLUMNS = ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated', 'input_work')
+RESPONSE_COLUMNS = ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated', 'input_work')
 
 
-def simulate(system, dt, steps, position=0.0, velocity=0.0, excitation=None):
+def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=None):
     """
     Return the response at t_k = k dt, k = 0..steps, one row per instant.
 
-    Columns (COLUMNS): time (s), position, velocity, acceleration, the excitation force at t_k,
-    kinetic and potential energy, energy dissipated by the damper and work done by the force
-    since t = 0 (J). Kinetic + potential + dissipated - input_work stays equal to the initial
-    energy.
+    Columns (RESPONSE_COLUMNS): time (s), position, velocity, acceleration, the excitation
+    force at t_k, kinetic and potential energy, energy dissipated by the damper and work done
+    by the force since t = 0 (J). Kinetic + potential + dissipated - input_work stays equal to
+    the initial energy.
     """
     kwargs = {} if excitation is None else {'excitation': excitation}
     integrator = ExactIntegrator(system, dt, position, velocity, track_energy=True, **kwargs)
     m, k, c = system.mass, system.stiffness, system.damping
-    rows = np.empty((steps + 1, len(COLUMNS)))
+    rows = np.empty((steps + 1, len(RESPONSE_COLUMNS)))
     for index in range(steps + 1):
         if index:
             integrator.step()

@@ -19,7 +19,7 @@ import math
 import numpy as np
 from scipy.linalg import expm
 
-from sdof_ros.excitation import NO_EXCITATION
+from sdof_ros.physics.excitation import NO_EXCITATION
 
 
 def discretize(system, dt):

@@ -18,8 +18,8 @@ import math
 
 import pytest
 from ros_harness import stamp_ns
-from sdof_ros.force_input import force_rejection
-from sdof_ros.force_input import HeldForce
+from sdof_ros.realtime.force_hold import force_rejection
+from sdof_ros.realtime.force_hold import HeldForce
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool

@@ -28,17 +28,17 @@ from pathlib import Path
 import sys
 import time
 
-from sdof_ros.equivalent import load_model
-from sdof_ros.equivalent import ModelError
-from sdof_ros.excitation import Excitation
-from sdof_ros.excitation import EXCITATION_TYPES
-from sdof_ros.excitation import WAVEFORMS
-from sdof_ros.model_files import resolve_model_path
-from sdof_ros.node_parameters import MAX_RATE_HZ
-from sdof_ros.offline import COLUMNS
-from sdof_ros.offline import simulate
-from sdof_ros.sim_clock import SimulationClock
-from sdof_ros.system import SdofSystem
+from sdof_ros.interface.model_files import resolve_model_path
+from sdof_ros.interface.parameters import MAX_RATE_HZ
+from sdof_ros.physics.equivalent import load_model
+from sdof_ros.physics.equivalent import ModelError
+from sdof_ros.physics.excitation import Excitation
+from sdof_ros.physics.excitation import EXCITATION_TYPES
+from sdof_ros.physics.excitation import WAVEFORMS
+from sdof_ros.physics.offline import exact_response
+from sdof_ros.physics.offline import RESPONSE_COLUMNS
+from sdof_ros.physics.system import SdofSystem
+from sdof_ros.realtime.clock import SimulationClock
 
 
 def _numbers(text):
@@ -89,7 +89,7 @@ def _system(options):
 def write_csv(rows, stream):
     """Write the rows with a header line, at full double precision."""
     writer = csv.writer(stream, lineterminator='\n')
-    writer.writerow(COLUMNS)
+    writer.writerow(RESPONSE_COLUMNS)
     for row in rows:
         writer.writerow([repr(float(value)) for value in row])
 
@@ -139,8 +139,8 @@ def main(argv=None):
         return 1
     steps = round(options.duration * options.rate)
     began = time.perf_counter()
-    rows = simulate(system, 1.0 / options.rate, steps, options.initial_position,
-                    options.initial_velocity, excitation)
+    rows = exact_response(system, 1.0 / options.rate, steps, options.initial_position,
+                          options.initial_velocity, excitation)
     elapsed = time.perf_counter() - began
     if options.output == '-':
         write_csv(rows, sys.stdout)

@@ -24,14 +24,14 @@ from typing import Optional
 
 import numpy as np
 
-from sdof_ros.identification import consecutive
-from sdof_ros.identification import DEFAULT_DAMPING_TOLERANCE
-from sdof_ros.identification import energy_decay
-from sdof_ros.identification import fit_arx
-from sdof_ros.identification import fit_decrement
-from sdof_ros.identification import free_segment
-from sdof_ros.identification import IdentificationError
-from sdof_ros.identification import sample_time
+from sdof_ros.analysis.identification import consecutive
+from sdof_ros.analysis.identification import DEFAULT_DAMPING_TOLERANCE
+from sdof_ros.analysis.identification import energy_decay
+from sdof_ros.analysis.identification import fit_arx
+from sdof_ros.analysis.identification import fit_decrement
+from sdof_ros.analysis.identification import free_segment
+from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.analysis.identification import sample_time
 
 # Relative difference between data and model above which analyze flags a mismatch.
 DEFAULT_MISMATCH_TOLERANCE = 0.01

@@ -19,19 +19,17 @@ The command line is plain Python; launch is imported only by the functions that 
 actions, so the rest imports without a ROS installation.
 """
 
-# Relative to the oscillator's namespace, as the nodes create them.
-NAMESPACED_TOPICS = ('sdof/state', 'sdof/force', 'sdof/impulse', 'sdof/regime')
-# Absolute in every namespace: the diagnostics aggregate on one topic; /clock is there only
-# with publish_clock, and ros2 bag record picks it up when it appears.
-GLOBAL_TOPICS = ('/diagnostics', '/clock')
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import GLOBAL_TOPICS
+from sdof_ros.interface.names import NAMESPACED_TOPICS
 
 
 def topics(namespaces=('',)):
     """Return the absolute topic names of oscillators in the given namespaces."""
-    names = []
-    for namespace in namespaces:
-        prefix = '/' + namespace.strip('/') if namespace.strip('/') else ''
-        names += [f'{prefix}/{topic}' for topic in NAMESPACED_TOPICS]
+    # The diagnostics aggregate on one absolute topic; /clock is there only with
+    # publish_clock, and ros2 bag record picks it up when it appears.
+    names = [absolute(topic, namespace) for namespace in namespaces
+             for topic in NAMESPACED_TOPICS]
     return names + list(GLOBAL_TOPICS)
 
 

@@ -24,12 +24,14 @@ import csv
 import json
 import sys
 
-from sdof_ros.analysis import analyze
-from sdof_ros.analysis import DEFAULT_MISMATCH_TOLERANCE
-from sdof_ros.identification import DEFAULT_DAMPING_TOLERANCE
-from sdof_ros.identification import IdentificationError
-from sdof_ros.recording import read_recording
-from sdof_ros.recording import RecordingError
+from sdof_ros.analysis.bag import read_recording
+from sdof_ros.analysis.bag import RecordingError
+from sdof_ros.analysis.identification import DEFAULT_DAMPING_TOLERANCE
+from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.analysis.report import analyze
+from sdof_ros.analysis.report import DEFAULT_MISMATCH_TOLERANCE
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import STATE_TOPIC
 
 # Bags with more messages than this report their reading progress on standard error.
 PROGRESS_THRESHOLD = 20000
@@ -44,7 +46,8 @@ def parser():
         'a rosbag2 (mcap or sqlite3), by logarithmic decrement and by a least-squares '
         'second-order fit, and compare them with the /diagnostics recorded beside it.'))
     p.add_argument('bag', help='rosbag2 directory, or its .mcap or .db3 file')
-    p.add_argument('--topic', default='/sdof/state', help='sensor_msgs/JointState topic')
+    p.add_argument('--topic', default=absolute(STATE_TOPIC),
+                   help='sensor_msgs/JointState topic (default %(default)s)')
     p.add_argument('--joint', help='joint name (default: the first joint of the topic)')
     p.add_argument('--plot', metavar='PNG', help='write the four-panel figure here')
     p.add_argument('--json', action='store_true', help='print one JSON object, not a table')
@@ -182,7 +185,7 @@ def main(argv=None):
             with open(options.csv, 'w', encoding='utf-8') as stream:
                 write_csv(analysis, stream)
         if options.plot:
-            from sdof_ros.analysis_plot import plot
+            from sdof_ros.analysis.plot import plot
             plot(analysis, options.plot)
     except OSError as error:
         print(f'error: cannot write {error.filename}: {error.strerror}', file=sys.stderr)

@@ -18,9 +18,9 @@ import math
 
 import pytest
 
-from sdof_ros.regime import characterize
-from sdof_ros.regime import key_values
-from sdof_ros.system import SdofSystem
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.characteristics import key_values
+from sdof_ros.physics.system import SdofSystem
 
 
 def test_lightly_damped_textbook_values():

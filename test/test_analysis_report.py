@@ -19,13 +19,13 @@ import math
 from closed_forms import free_response
 import numpy as np
 import pytest
-from sdof_ros.analysis import analyze
-from sdof_ros.analysis import model_status
-from sdof_ros.recording import Recording
-from sdof_ros.recording import Status
-from sdof_ros.regime import characterize
-from sdof_ros.regime import key_values
-from sdof_ros.system import SdofSystem
+from sdof_ros.analysis.bag import Recording
+from sdof_ros.analysis.bag import Status
+from sdof_ros.analysis.report import analyze
+from sdof_ros.analysis.report import model_status
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.characteristics import key_values
+from sdof_ros.physics.system import SdofSystem
 
 
 def status(stamp_ns, target, m, k, c):

@@ -21,7 +21,7 @@ import threading
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
-from sdof_ros.ros_parameters import ParameterStartupError
+from sdof_ros.nodes.parameter_gate import ParameterStartupError
 
 
 # Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping

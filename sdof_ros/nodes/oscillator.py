@@ -28,29 +28,34 @@ from rclpy.qos import QoSProfile
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
 
-from sdof_ros.equivalent import load_model
-from sdof_ros.equivalent import ModelError
-from sdof_ros.force_input import force_rejection
-from sdof_ros.force_input import HeldForce
-from sdof_ros.integrator import ExactIntegrator
-from sdof_ros.model_files import resolve_model_path
-from sdof_ros.node_parameters import check_oscillator
-from sdof_ros.node_parameters import excitation_from
-from sdof_ros.node_parameters import OSCILLATOR_PARAMETERS
-from sdof_ros.node_parameters import system_from
-from sdof_ros.node_runner import run_nodes
-from sdof_ros.ros_parameters import ParameterGate
-from sdof_ros.sim_clock import Pacer
-from sdof_ros.sim_clock import SimulationClock
-from sdof_ros.state_message import StateSerializer
+from sdof_ros.interface.model_files import resolve_model_path
+from sdof_ros.interface.names import CLOCK_TOPIC
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import FORCE_TOPIC
+from sdof_ros.interface.names import IMPULSE_TOPIC
+from sdof_ros.interface.names import OSCILLATOR_NODE
+from sdof_ros.interface.names import PAUSE_SERVICE
+from sdof_ros.interface.names import RESET_SERVICE
+from sdof_ros.interface.names import STATE_TOPIC
+from sdof_ros.interface.parameters import check_oscillator
+from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
+from sdof_ros.interface.parameters import system_from
+from sdof_ros.nodes.parameter_gate import ParameterGate
+from sdof_ros.nodes.runner import run_nodes
+from sdof_ros.nodes.state_message import StateSerializer
+from sdof_ros.physics.equivalent import load_model
+from sdof_ros.physics.equivalent import ModelError
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.realtime.clock import Pacer
+from sdof_ros.realtime.clock import SimulationClock
+from sdof_ros.realtime.force_hold import force_rejection
+from sdof_ros.realtime.force_hold import HeldForce
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 
-STATE_TOPIC = 'sdof/state'
-FORCE_TOPIC = 'sdof/force'
-IMPULSE_TOPIC = 'sdof/impulse'
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
 PAUSED_POLL_PERIOD = 0.02  # s
@@ -78,7 +83,7 @@ class Oscillator(Node):
     """
 
     def __init__(self, **kwargs):
-        super().__init__('sdof_oscillator', **kwargs)
+        super().__init__(OSCILLATOR_NODE, **kwargs)
         self._lock = threading.Lock()
         self._pending_model = None
         self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=self._check,
@@ -111,15 +116,16 @@ class Oscillator(Node):
                 qos_overriding_options=QoSOverridingOptions.with_default_policies())
         self._clock_publisher = None
         if values['publish_clock']:
-            self._clock_publisher = self.create_publisher(Clock, '/clock', 10)
-        self._diagnostics_publisher = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+            self._clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, 10)
+        self._diagnostics_publisher = self.create_publisher(
+            DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
         self._steps_done = 0
         self._slipped_steps = 0
         self._lateness = []  # s, publish time minus deadline, since the last timing report
         self._timing_window = (time.monotonic(), 0, 0)
         self.create_timer(TIMING_PERIOD, self._publish_timing)
-        self.create_service(Trigger, 'sdof/reset', self._on_reset)
-        self.create_service(SetBool, 'sdof/pause', self._on_pause)
+        self.create_service(Trigger, RESET_SERVICE, self._on_reset)
+        self.create_service(SetBool, PAUSE_SERVICE, self._on_pause)
         self._stop_event = threading.Event()
         # Set whenever the pacing changes, so a thread asleep until an old deadline wakes.
         self._wake = threading.Event()
@@ -223,7 +229,7 @@ class Oscillator(Node):
             if changed.keys() & {'rate', 'real_time_factor'}:
                 self._restart_pacing()
             if values['publish_clock'] and self._clock_publisher is None:
-                self._clock_publisher = self.create_publisher(Clock, '/clock', 10)
+                self._clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, 10)
             self._held_force.timeout = values['force_timeout']
 
     def _restart_pacing(self):

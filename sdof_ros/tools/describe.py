@@ -22,10 +22,10 @@ import argparse
 import json
 import sys
 
-from sdof_ros.equivalent import load_model
-from sdof_ros.equivalent import ModelError
-from sdof_ros.model_files import resolve_model_path
-from sdof_ros.regime import characterize
+from sdof_ros.interface.model_files import resolve_model_path
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.equivalent import load_model
+from sdof_ros.physics.equivalent import ModelError
 
 
 def summary(model, characteristics):

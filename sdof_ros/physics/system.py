@@ -57,7 +57,3 @@ class SdofSystem:
     def input_matrix(self):
         """Return B of dx/dt = A x + B f, a column for the external force f."""
         return np.array([[0.0], [1.0 / self.mass]])
-
-    def energy(self, position, velocity):
-        """Return the kinetic plus potential energy stored at a state, in J."""
-        return 0.5 * self.mass * velocity * velocity + 0.5 * self.stiffness * position * position

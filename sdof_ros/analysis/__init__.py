@@ -1,0 +1,34 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Identification of a recorded or live motion (no rclpy).
+
+:func:`read_recording` reads one joint and the recorded diagnostics from a rosbag2;
+:func:`fit_arx` and :func:`fit_decrement` identify omega_n and zeta from samples;
+:func:`analyze` puts them together with the energy and the recorded model into a report.
+"""
+
+from sdof_ros.analysis.bag import read_recording
+from sdof_ros.analysis.bag import Recording
+from sdof_ros.analysis.bag import RecordingError
+from sdof_ros.analysis.identification import fit_arx
+from sdof_ros.analysis.identification import fit_decrement
+from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.analysis.report import analyze
+
+__all__ = [
+    'analyze', 'fit_arx', 'fit_decrement', 'IdentificationError', 'read_recording',
+    'Recording', 'RecordingError',
+]
