@@ -29,4 +29,8 @@ messages. Only :mod:`sdof_ros.nodes` imports rclpy.
 - :mod:`sdof_ros.nodes`: the rclpy shell: the oscillator and diagnostics nodes, bringup, the
   parameter gate and the serialized state message.
 - :mod:`sdof_ros.tools`: the command lines describe, simulate and analyze.
+
+The public API of the physics and the analysis is what :mod:`sdof_ros.physics` and
+:mod:`sdof_ros.analysis` re-export (the README's "Using it from code" shows it); every module
+of the two lists its public names in ``__all__``.
 """

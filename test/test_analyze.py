@@ -35,6 +35,9 @@ from rclpy.qos import ReliabilityPolicy
 from ros_harness import BagRecorder
 from ros_harness import NodeProcess
 from ros_harness import Probe
+from sdof_ros.analysis.bag import read_recording
+from sdof_ros.physics.characteristics import FIELDS
+from sdof_ros.physics.characteristics import MASS_DEPENDENT_FIELDS
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_msgs.msg import String
@@ -159,6 +162,26 @@ def test_json_uses_the_key_names_of_describe(underdamped_bag, tmp_path):
     for key in ('natural_frequency', 'damping_ratio', 'damped_frequency', 'log_decrement'):
         assert report[key] == pytest.approx(described[key], rel=0.01), key
     assert report['regime'] == described['regime']
+    # One serialisation: analyze has describe's characteristics in describe's order, less
+    # those that need the mass, which a motion does not give.
+    assert [key for key in report if key in FIELDS] == [
+        key for key in FIELDS if key not in MASS_DEPENDENT_FIELDS]
+    assert [key for key in described if key in FIELDS] == list(FIELDS)
+    for key in ('period', 'quality_factor'):
+        assert report[key] == pytest.approx(described[key], rel=0.01), key
+    # The /diagnostics recorded beside the motion say what describe says of the same system.
+    [recorded] = {tuple(s.values.items()) for s in read_recording(str(underdamped_bag)).statuses
+                  if s.name == 'sdof: /sdof_oscillator' and s.values}
+    recorded = dict(recorded)
+    assert [key for key in recorded if key in FIELDS] == list(FIELDS)
+    for key in FIELDS:
+        if key == 'poles':
+            assert described[key] == [[float(recorded[f'pole_{i}_real']),
+                                       float(recorded[f'pole_{i}_imag'])] for i in (1, 2)]
+        elif isinstance(described[key], str):
+            assert recorded[key] == described[key], key
+        else:
+            assert float(recorded[key]) == described[key], key
 
 
 def test_plot_is_a_png_with_four_panels(underdamped_bag, tmp_path):
@@ -315,7 +338,8 @@ def test_errors_say_what_is_wrong(simulated_bag, tmp_path, arguments, message):
     rest = tmp_path / 'rest'
     if '{rest}' in arguments:  # at rest at the equilibrium, no force: nothing moves
         made = subprocess.run([str(BIN / 'simulate'), '--mass', '1', '--stiffness', '1',
-                               '--duration', '1', '--output', str(rest)],
+                               '--initial-position', '0', '--duration', '1',
+                               '--output', str(rest)],
                               capture_output=True, text=True, timeout=60)
         assert made.returncode == 0, made.stderr
     arguments = [a.format(tmp=tmp_path, bag=simulated_bag, rest=rest) for a in arguments]

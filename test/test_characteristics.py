@@ -19,7 +19,9 @@ import math
 import pytest
 
 from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.characteristics import FIELDS
 from sdof_ros.physics.characteristics import key_values
+from sdof_ros.physics.characteristics import MASS_DEPENDENT_FIELDS
 from sdof_ros.physics.system import SdofSystem
 
 
@@ -110,3 +112,34 @@ def test_key_values_are_numeric_strings_or_say_undefined():
     assert diverging['natural_frequency'] == 'undefined'
     assert diverging['damping_ratio'] == 'undefined'
     assert 'nan' not in ' '.join(diverging.values()).lower()
+
+
+def test_fields_are_the_one_serialisation_in_one_order():
+    ch = characterize(SdofSystem(2.0, 50.0, 1.0))
+    assert [name for name, _ in ch.fields()] == list(FIELDS)
+    assert dict(ch.fields()) == {name: getattr(ch, name) for name in FIELDS}
+    assert ch.as_dict() == dict(ch.fields(), poles=[[p.real, p.imag] for p in ch.poles])
+    assert list(ch.as_dict(per_unit_mass=True)) == [
+        name for name in FIELDS if name not in MASS_DEPENDENT_FIELDS]
+    # The /diagnostics keys: the coefficients, the fields, then the poles' parts.
+    assert [key for key, _ in key_values(ch)] == [
+        'mass', 'stiffness', 'damping', *FIELDS,
+        'pole_1_real', 'pole_1_imag', 'pole_2_real', 'pole_2_imag']
+
+
+@pytest.mark.parametrize('m, k, c', [(2.0, 50.0, 1.0), (0.5, 8.0, 10.0), (3.0, 12.0, 12.0),
+                                     (4.0, 1.0, -0.5), (2.0, -8.0, 1.0)])
+def test_what_is_left_out_per_unit_mass_is_what_needs_the_mass(m, k, c):
+    # A motion fixes only k/m and c/m: the system and its unit-mass twin move alike.
+    system, twin = characterize(SdofSystem(m, k, c)), characterize(SdofSystem(1.0, k / m, c / m))
+    for name, value in system.fields(per_unit_mass=True):
+        if isinstance(value, str):
+            assert getattr(twin, name) == value, name
+        elif name == 'poles':
+            assert twin.poles == pytest.approx(value, rel=1e-12, abs=1e-12)
+        elif value is None:
+            assert getattr(twin, name) is None, name
+        else:
+            assert getattr(twin, name) == pytest.approx(value, rel=1e-12), name
+    if k > 0.0:  # c_c = 2 sqrt(k m) scales with the mass
+        assert twin.critical_damping == pytest.approx(system.critical_damping / m)

@@ -124,6 +124,44 @@ def test_negative_stiffness_says_there_is_no_natural_frequency(pair, probe):
     assert watch.statuses[-1][1].level == DiagnosticStatus.ERROR
 
 
+def test_an_atomic_change_is_reported_whole(pair, probe):
+    _, _, watch = pair
+    # The latched regime of the start-up comes in its own time; it must not count as after.
+    assert probe.spin_until(lambda: watch.regimes, 10.0)
+    sent = time.monotonic()
+    # Each coefficient alone would give zeta 0.32 or 0.63; together 0.8 / (2 sqrt(0.01)) = 4.
+    [result] = probe.set_parameters(
+        '/sdof_oscillator', {'mass': 0.1, 'stiffness': 0.1}, atomically=True)
+    assert result.successful, result.reason
+    assert probe.spin_until(
+        lambda: watch.latest()['regime'] == 'overdamped'
+        and watch.regimes[-1][1] == 'overdamped', 10.0)
+    assert float(watch.latest()['damping_ratio']) == pytest.approx(4.0)
+    reported = {(float(values_of(s)['mass']), float(values_of(s)['stiffness']))
+                for t, s in watch.statuses if t >= sent}
+    assert reported <= {(4.0, 16.0), (0.1, 0.1)}, reported
+    assert [r for t, r in watch.regimes if t >= sent] == ['overdamped']
+
+
+def test_waits_stale_for_an_oscillator_that_starts_later(launch, probe):
+    diagnostics = launch('diagnostics')
+    watch = DiagnosticsWatch(probe, '/sdof_oscillator')
+    assert probe.spin_until(lambda: watch.statuses, 30.0), diagnostics.stderr
+    status = watch.statuses[-1][1]
+    assert status.level == DiagnosticStatus.STALE
+    assert status.message == 'waiting for the parameters of /sdof_oscillator'
+    assert not watch.regimes
+    oscillator = launch('oscillator', ros_arguments=[
+        '-p', 'mass:=4.0', '-p', 'stiffness:=16.0', '-p', 'damping:=0.8'])
+    assert probe.spin_until(watch.known, 30.0), (oscillator.stderr, diagnostics.stderr)
+    assert float(watch.latest()['damping_ratio']) == pytest.approx(0.05)
+    assert probe.spin_until(lambda: watch.regimes, 10.0)
+    assert watch.regimes[-1][1] == 'underdamped'
+    for process in (diagnostics, oscillator):
+        assert process.interrupt() == 0, process.stderr
+        assert 'Traceback' not in process.stderr, process.stderr
+
+
 def test_standalone_regime_is_latched_for_late_subscribers(launch, probe):
     diagnostics = launch('diagnostics', ros_arguments=[
         '-p', "target_node:=''", '-p', 'mass:=1.0', '-p', 'stiffness:=4', '-p', 'damping:=4'])

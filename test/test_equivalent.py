@@ -22,6 +22,7 @@ import sys
 
 import pytest
 
+from sdof_ros.physics.characteristics import FIELDS
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
 from sdof_ros.physics.equivalent import reduce_model
@@ -170,6 +171,9 @@ def test_describe_json_on_each_example(name):
     assert summary['stability'] == 'asymptotically_stable'
     assert len(summary['poles']) == 2 and len(summary['elements']) >= 3
     assert 'NaN' not in result.stdout
+    # The model, then the characteristics in the order every serialisation of them keeps.
+    assert list(summary) == ['name', 'coordinate', 'units', 'equivalent_mass',
+                             'equivalent_stiffness', 'equivalent_damping', *FIELDS, 'elements']
 
 
 def test_describe_json_gives_null_for_what_does_not_exist(tmp_path):

@@ -65,6 +65,24 @@ def test_two_namespaces_with_one_params_file(launch, probe, tmp_path):
         assert float(statuses[name]['natural_frequency']) == 20.0
 
 
+def test_an_absolute_target_is_followed_from_another_namespace(launch, probe):
+    statuses = {}
+
+    def on_diagnostics(array):
+        for status in array.status:
+            if status.values:
+                statuses[status.name] = {kv.key: kv.value for kv in status.values}
+
+    probe.node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    launch('oscillator', ros_arguments=['-r', '__ns:=/robot', '-p', 'mass:=1.0',
+                                        '-p', 'stiffness:=400.0'])
+    diagnostics = launch('diagnostics', ros_arguments=[
+        '-r', '__ns:=/watcher', '-p', 'target_node:=/robot/sdof_oscillator'])
+    name = 'sdof: /robot/sdof_oscillator'
+    assert probe.spin_until(lambda: name in statuses, 30.0), diagnostics.stderr
+    assert float(statuses[name]['natural_frequency']) == 20.0
+
+
 def test_record_command_names_every_package_topic():
     assert topics() == ['/sdof/state', '/sdof/force', '/sdof/impulse', '/sdof/regime',
                         '/diagnostics', '/clock']

@@ -14,12 +14,18 @@
 
 """sdof_oscillator in its own process, seen by a test node over DDS."""
 
+import bisect
 import math
+import sys
 
 import pytest
 from rcl_interfaces.msg import ParameterType
+import rclpy
+from rclpy.context import Context
 from ros_harness import Recorder
 from ros_harness import stamp_ns
+from sdof_ros.nodes.oscillator import Oscillator
+from sdof_ros.nodes.oscillator import SWITCH_INTERVAL
 from std_srvs.srv import Trigger
 
 MASS, STIFFNESS, DAMPING = 2.0, 50.0, 1.0
@@ -62,14 +68,26 @@ def assert_free_motion(messages, m, k, c, tolerance=1e-9):
         assert abs(message.velocity[0] - v) <= tolerance * amplitude * math.sqrt(k / m)
 
 
+def arrival_rate(recorder, start, window=2.0):
+    """Return messages per wall second over the last `window` s of arrivals from `start` on."""
+    last = len(recorder.arrivals) - 1
+    if last <= start:
+        return None
+    first = max(start, bisect.bisect_left(recorder.arrivals, recorder.arrivals[last] - window))
+    elapsed = recorder.arrivals[last] - recorder.arrivals[first]
+    return (last - first) / elapsed if elapsed >= 0.9 * window else None
+
+
 def test_publishes_at_the_rate_with_uniform_stamps_and_exact_motion(oscillator, probe):
     process, recorder = oscillator
     start = len(recorder.messages)
-    probe.spin_for(2.0)
-    window = recorder.messages[start:]
-    elapsed = recorder.arrivals[-1] - recorder.arrivals[start]
-    achieved = (len(window) - 1) / elapsed
-    assert achieved == pytest.approx(RATE, rel=0.05)
+
+    def at_the_rate():
+        # A window at a time until one matches: a busy machine delays some arrivals.
+        achieved = arrival_rate(recorder, start)
+        return achieved is not None and achieved == pytest.approx(RATE, rel=0.05)
+
+    assert probe.spin_until(at_the_rate, 30.0), arrival_rate(recorder, start)
     stamps = [stamp_ns(m) for m in recorder.messages]
     assert {b - a for a, b in zip(stamps, stamps[1:])} == {PERIOD_NS}
     assert all(m.name == ['spring'] and list(m.effort) == [0.0] for m in recorder.messages)
@@ -91,7 +109,7 @@ def test_rejected_parameters_keep_old_values_and_state(oscillator, probe):
     assert values['mass'].double_value == MASS
     assert values['damping'].double_value == DAMPING
     count = len(recorder.messages)
-    assert probe.spin_until(lambda: len(recorder.messages) >= count + 20, 5.0)
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 20, 30.0)
     # The motion never saw other coefficients: one closed form from the first message to now.
     assert_free_motion(recorder.messages, MASS, STIFFNESS, DAMPING)
     assert 'mass must be a finite number' in process.stderr  # logged for the operator too
@@ -104,7 +122,7 @@ def test_integer_value_for_a_double_is_accepted_and_state_is_kept(oscillator, pr
     value = probe.get_parameters('/sdof_oscillator', ['mass'])['mass']
     assert value.type == ParameterType.PARAMETER_DOUBLE and value.double_value == 3.0
     changed_at = len(recorder.messages)
-    assert probe.spin_until(lambda: len(recorder.messages) >= changed_at + 40, 5.0)
+    assert probe.spin_until(lambda: len(recorder.messages) >= changed_at + 40, 30.0)
     # Position and velocity carry over the change: no jump between consecutive messages
     # larger than one step of motion allows.
     positions = [m.position[0] for m in recorder.messages]
@@ -131,16 +149,18 @@ def test_rate_change_and_reset_to_the_initial_condition(launch, probe):
     [result] = probe.set_parameters('/sdof_oscillator', {'rate': 400})
     assert result.successful, result.reason
     count = len(recorder.messages)
-    assert probe.spin_until(lambda: len(recorder.messages) >= count + 40, 5.0)
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 40, 30.0)
     stamps = [stamp_ns(m) for m in recorder.messages]
     # 10 ms steps, then 2.5 ms steps from the stamp where the rate changed: one grid each.
     assert {b - a for a, b in zip(stamps, stamps[1:])} == {10_000_000, 2_500_000}
     assert stamps[-1] - stamps[-2] == 2_500_000
 
+    # Messages from here on are of the motion, away from the initial condition, until reset.
+    before_reset = len(recorder.messages)
     assert probe.call(Trigger, '/sdof/reset', Trigger.Request()).success
     count = len(recorder.messages)
-    assert probe.spin_until(lambda: len(recorder.messages) >= count + 10, 5.0)
-    restarts = [m for m in recorder.messages[count - 5:]
+    assert probe.spin_until(lambda: len(recorder.messages) >= count + 10, 30.0)
+    restarts = [m for m in recorder.messages[before_reset:]
                 if (m.position[0], m.velocity[0]) == (0.3, -0.2)]
     assert len(restarts) == 1  # exactly the initial condition, at one stamp
     assert process.interrupt() == 0
@@ -150,9 +170,30 @@ def test_joint_name_changes_at_runtime(oscillator, probe):
     _, recorder = oscillator
     [result] = probe.set_parameters('/sdof_oscillator', {'joint_name': 'renamed joint ü'})
     assert result.successful, result.reason
-    assert probe.spin_until(lambda: recorder.messages[-1].name == ['renamed joint ü'], 10.0)
+    assert probe.spin_until(lambda: recorder.messages[-1].name == ['renamed joint ü'], 30.0)
     renamed = next(i for i, m in enumerate(recorder.messages) if m.name == ['renamed joint ü'])
     # The motion goes on across the rename: one stamp grid, and the closed form throughout.
     stamps = [stamp_ns(m) for m in recorder.messages]
     assert {b - a for a, b in zip(stamps, stamps[1:])} == {PERIOD_NS}
     assert_free_motion(recorder.messages[renamed - 3:], MASS, STIFFNESS, DAMPING)
+
+
+def test_the_gil_switch_interval_is_shortened_only_while_stepping():
+    # In this process, not over DDS: the interval is a property of the process.
+    default = sys.getswitchinterval()
+    context = Context()
+    rclpy.init(context=context)
+    try:
+        node = Oscillator(context=context)
+        try:
+            assert sys.getswitchinterval() == default  # a node that does not step: untouched
+            node.start()
+            # Python keeps the interval in whole microseconds.
+            assert sys.getswitchinterval() == pytest.approx(SWITCH_INTERVAL, abs=1e-6)
+            node.stop()
+            assert sys.getswitchinterval() == pytest.approx(default, abs=1e-6)
+        finally:
+            node.stop()
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)

@@ -18,10 +18,15 @@ import math
 
 import pytest
 
+from sdof_ros.interface.parameter_spec import ParameterSpec
 from sdof_ros.interface.parameter_spec import validate
 from sdof_ros.interface.parameters import check_oscillator
+from sdof_ros.interface.parameters import command_line_options
 from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
+from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import OFFLINE_PARAMETERS
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
+from sdof_ros.interface.parameters import system_from
 
 SPECS = {spec.name: spec for spec in OSCILLATOR_PARAMETERS}
 DEFAULTS = {spec.name: spec.default for spec in OSCILLATOR_PARAMETERS}
@@ -87,3 +92,68 @@ def test_joint_check_rejects_a_set_that_overflows_one_step():
     values = {**DEFAULTS, 'mass': 1e-10, 'stiffness': 1e290, 'rate': 0.1}
     reason = check_oscillator(values)
     assert 'overflow' in reason and '0.1 Hz' in reason
+
+
+def test_the_offline_parameters_are_all_an_offline_run_reads():
+    offline = {spec.name: spec.default for spec in OFFLINE_PARAMETERS}
+    assert check_oscillator(offline) is None
+    assert system_from(offline).mass == offline['mass']
+    assert excitation_from(offline).kind == offline['excitation.type']
+    # What only a running node has (pacing, the topics, a model file being set) is not offline.
+    for name in ('real_time_factor', 'publish_clock', 'force_timeout', 'force_limit',
+                 'model_file'):
+        assert not SPECS[name].offline, name
+
+
+def test_command_line_options_are_the_names_with_dashes_and_the_old_short_ones():
+    assert command_line_options(SPECS['initial_position']) == ('--initial-position',)
+    assert command_line_options(SPECS['excitation.type']) == (
+        '--excitation-type', '--excitation')
+    assert command_line_options(SPECS['excitation.fourier_cosine']) == (
+        '--excitation-fourier-cosine', '--fourier-cosine')
+    every = [option for spec in OFFLINE_PARAMETERS for option in command_line_options(spec)]
+    assert len(every) == len(set(every))
+
+
+@pytest.mark.parametrize('name, text, value', [
+    ('mass', '2', 2.0),
+    ('mass', ' 1e-3 ', 1e-3),
+    ('excitation.harmonics', '7', 7),
+    ('excitation.fourier_cosine', '1,0.5', [1.0, 0.5]),
+    ('excitation.fourier_cosine', '1, ,2', [1.0, 2.0]),
+    ('excitation.fourier_cosine', '', []),
+    ('publish_clock', 'True', True),
+    ('joint_name', 'arm joint', 'arm joint'),
+])
+def test_from_text_reads_the_parameters_type(name, text, value):
+    spec = SPECS[name]
+    assert spec.from_text(text) == value
+    assert type(spec.from_text(text)) is spec.kind
+    assert spec.check(spec.from_text(text)) is None
+    assert spec.from_text(spec.as_text(value)) == value
+
+
+@pytest.mark.parametrize('name, text', [
+    ('mass', 'abc'), ('excitation.harmonics', '2.5'), ('excitation.fourier_sine', '1,x'),
+    ('publish_clock', 'yes'),
+])
+def test_text_that_spells_no_value_is_rejected_by_the_rule(name, text):
+    spec = SPECS[name]
+    assert spec.from_text(text) == text
+    reason = spec.check(spec.from_text(text))
+    assert reason.startswith(f'{name} must be ') and 'wrong type str' in reason
+
+
+def test_a_rule_without_its_unit_for_tables():
+    spec = ParameterSpec('length', 1.0, 'A length', unit='m', minimum=0.0)
+    assert spec.describe_rule() == 'a finite number >= 0 (m)'
+    assert spec.describe_rule(with_unit=False) == 'a finite number >= 0'
+
+
+def test_diagnostics_coefficients_obey_the_oscillators_rules():
+    diagnostics = {spec.name: spec for spec in DIAGNOSTICS_PARAMETERS}
+    for name in ('mass', 'stiffness', 'damping'):
+        for value in (-1.0, 0.0, 2.0, math.nan):
+            assert (diagnostics[name].check(value) is None) == (SPECS[name].check(value) is None)
+        assert diagnostics[name].default == SPECS[name].default
+        assert diagnostics[name].unit == SPECS[name].unit

@@ -70,3 +70,17 @@ def test_pacer_catches_up_late_steps_without_drift():
     assert pacer.next_deadline() == pytest.approx(100.07)
     assert pacer.deadline(3) == pytest.approx(100.09)
     assert pacer.period == 0.01
+
+
+def test_a_loop_woken_at_the_next_deadline_finds_that_step_due():
+    # (now - start) // period alone can round below k at deadline k, e.g. at 1000.01 s for
+    # start 1000 s and period 10 ms; a loop woken there would find nothing due, and no wait.
+    now = FakeMonotonic()
+    pacer = Pacer(0.01, now=now)
+    for _ in range(1000):
+        now.now = pacer.next_deadline()
+        assert pacer.due() == 1
+        pacer.mark_done()
+        # Between two deadlines nothing is due, however the subtraction rounds.
+        now.now = pacer.next_deadline() - 1e-9
+        assert pacer.due() == 0

@@ -24,7 +24,15 @@ from closed_forms import free_response
 import numpy as np
 import pytest
 
+from sdof_ros.interface.parameters import command_line_options
+from sdof_ros.interface.parameters import OFFLINE_PARAMETERS
+from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
+from sdof_ros.tools.simulate import parameter_values
+from sdof_ros.tools.simulate import parser
+
 SIMULATE = str(Path(sys.executable).parent / 'simulate')
+SPECS = {spec.name: spec for spec in OSCILLATOR_PARAMETERS}
+DEFAULTS = {spec.name: spec.default for spec in OSCILLATOR_PARAMETERS}
 
 
 def run(*arguments):
@@ -78,15 +86,87 @@ def test_bag_holds_the_joint_states_the_node_would_publish(tmp_path):
     assert np.max(np.abs(positions - exact)) <= 1e-9 * 0.1
 
 
+def test_without_options_it_runs_the_nodes_default_oscillator(tmp_path):
+    out = tmp_path / 'free.csv'
+    result = run('--duration', '1', '--output', str(out))
+    assert result.returncode == 0, result.stderr
+    data = np.genfromtxt(out, delimiter=',', names=True)
+    assert len(data) == round(DEFAULTS['rate']) + 1
+    exact = free_response(DEFAULTS['mass'], DEFAULTS['stiffness'], DEFAULTS['damping'],
+                          DEFAULTS['initial_position'], DEFAULTS['initial_velocity'])(data['t'])
+    assert np.max(np.abs(data['x'] - exact)) <= 1e-9 * abs(DEFAULTS['initial_position'])
+
+
+def test_every_offline_parameter_is_an_option_with_the_nodes_default_and_text():
+    actions = {action.dest: action for action in parser()._actions}
+    for spec in OFFLINE_PARAMETERS:
+        action = actions[spec.name]
+        assert action.option_strings == list(command_line_options(spec))
+        assert action.default == spec.default
+        assert spec.description in action.help and spec.describe_rule() in action.help
+    options = parser().parse_args(['--duration', '1', '--output', '-'])
+    assert parameter_values(options) == {spec.name: spec.default for spec in OFFLINE_PARAMETERS}
+
+
+@pytest.mark.parametrize('short, full, text', [
+    ('--excitation', '--excitation-type', 'periodic'),
+    ('--amplitude', '--excitation-amplitude', '2.5'),
+    ('--frequency', '--excitation-frequency', '3'),
+    ('--phase', '--excitation-phase', '0.25'),
+    ('--offset', '--excitation-offset', '-1'),
+    ('--start-time', '--excitation-start-time', '0.5'),
+    ('--waveform', '--excitation-waveform', 'sawtooth'),
+    ('--harmonics', '--excitation-harmonics', '7'),
+    ('--fourier-cosine', '--excitation-fourier-cosine', '1,0.5'),
+    ('--fourier-sine', '--excitation-fourier-sine', '0,,2'),
+    ('--impulse', '--excitation-impulse', '0.2'),
+    ('--period', '--excitation-period', '0.7'),
+])
+def test_the_old_spellings_set_the_same_parameter(short, full, text):
+    common = ['--duration', '1', '--output', '-']
+    by_short = vars(parser().parse_args([short, text, *common]))
+    by_full = vars(parser().parse_args([full, text, *common]))
+    assert by_short == by_full
+    [spec] = [spec for spec in OFFLINE_PARAMETERS if full in command_line_options(spec)]
+    assert short in command_line_options(spec)
+    assert by_full[spec.name] == spec.from_text(text) != spec.default
+
+
+def test_a_model_file_wins_over_mass_stiffness_and_damping():
+    with_coefficients = run('lever.yaml', '--mass', '5', '--stiffness', '1', '--damping', '0',
+                            '--duration', '1', '--output', '-')
+    alone = run('lever.yaml', '--duration', '1', '--output', '-')
+    assert with_coefficients.returncode == alone.returncode == 0, with_coefficients.stderr
+    assert with_coefficients.stdout == alone.stdout
+
+
+@pytest.mark.parametrize('option, text, name, value', [
+    ('--harmonics', '101', 'excitation.harmonics', 101),
+    ('--mass', '-1', 'mass', -1.0),
+    ('--mass', 'abc', 'mass', 'abc'),
+    ('--rate', '0', 'rate', 0.0),
+    ('--rate', '1e6', 'rate', 1e6),
+    ('--damping', 'nan', 'damping', math.nan),
+    ('--excitation', 'sine', 'excitation.type', 'sine'),
+    ('--fourier-sine', ','.join(['1'] * 101), 'excitation.fourier_sine', [1.0] * 101),
+    ('--joint-name', ' ', 'joint_name', ' '),
+])
+def test_a_rejected_option_gives_the_nodes_reason_and_exit_1(option, text, name, value):
+    result = run(option, text, '--duration', '1', '--output', '-')
+    assert result.returncode == 1
+    assert result.stdout == ''
+    assert result.stderr.strip() == f'error: {SPECS[name].check(value)}'
+
+
 @pytest.mark.parametrize('arguments, message', [
-    (['--duration', '1', '--output', '-'], 'give a model file, or --mass and --stiffness'),
-    (['--mass', '-1', '--stiffness', '1', '--duration', '1', '--output', '-'],
-     'mass must be > 0'),
+    (['lever.yaml', '--mass', '-1', '--duration', '1', '--output', '-'], 'mass must be'),
     (['missing.yaml', '--duration', '1', '--output', '-'], 'missing.yaml: cannot read'),
-    (['--mass', '1', '--stiffness', '1', '--duration', '1', '--rate', '0', '--output', '-'],
-     '--rate must be > 0'),
-    (['--mass', '1', '--stiffness', '1', '--duration', '1', '--excitation', 'harmonic',
-      '--frequency', '0', '--output', '-'], 'needs a frequency > 0 Hz'),
+    (['--duration', '0', '--output', '-'], '--duration must be finite and > 0 s'),
+    (['--duration', 'inf', '--output', '-'], '--duration must be finite and > 0 s'),
+    (['--excitation', 'harmonic', '--frequency', '0', '--duration', '1', '--output', '-'],
+     'needs a frequency > 0 Hz'),
+    (['--mass', '1e-10', '--stiffness', '1e290', '--rate', '0.1', '--duration', '10',
+      '--output', '-'], 'overflow one step'),
 ])
 def test_bad_input_gives_one_line_and_exit_1(arguments, message):
     result = run(*arguments)

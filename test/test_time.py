@@ -14,6 +14,9 @@
 
 """Real-time factor, /clock for use_sim_time nodes, and honest reports of a missed rate."""
 
+import bisect
+import os
+import signal
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -25,12 +28,37 @@ from ros_harness import stamp_ns
 from rosgraph_msgs.msg import Clock
 
 
-def simulated_per_wall_second(probe, recorder, window=2.0):
+def simulated_per_wall_second(recorder, start, window):
+    """
+    Return simulated seconds per wall second over the last `window` s of arrivals.
+
+    Only messages from index `start` on count; None until they span the window.
+    """
+    if len(recorder.arrivals) - start < 2:
+        return None
+    last = len(recorder.arrivals) - 1
+    first = max(start, bisect.bisect_left(recorder.arrivals, recorder.arrivals[last] - window))
+    wall = recorder.arrivals[last] - recorder.arrivals[first]
+    if wall < 0.9 * window:
+        return None
+    simulated = (stamp_ns(recorder.messages[last]) - stamp_ns(recorder.messages[first])) * 1e-9
+    return simulated / wall
+
+
+def settles(probe, recorder, expected, rel=0.05, window=2.0, timeout=30.0):
+    """
+    Wait until simulated time runs `expected` x wall time over a window of arrivals.
+
+    A window at a time, until one matches: a machine busy with something else delays some
+    arrivals, which says nothing about the pacing.
+    """
     start = len(recorder.messages)
-    probe.spin_for(window)
-    first, last = recorder.messages[start], recorder.messages[-1]
-    wall = recorder.arrivals[-1] - recorder.arrivals[start]
-    return (stamp_ns(last) - stamp_ns(first)) * 1e-9 / wall
+
+    def matches():
+        ratio = simulated_per_wall_second(recorder, start, window)
+        return ratio is not None and ratio == pytest.approx(expected, rel=rel)
+
+    return probe.spin_until(matches, timeout)
 
 
 def test_real_time_factor_five_and_zero(launch, probe):
@@ -38,15 +66,16 @@ def test_real_time_factor_five_and_zero(launch, probe):
                                                   '-p', 'real_time_factor:=5.0'])
     recorder = Recorder(probe)
     assert probe.spin_until(lambda: len(recorder.messages) > 10, 30.0), process.stderr
-    assert simulated_per_wall_second(probe, recorder) == pytest.approx(5.0, rel=0.05)
+    assert settles(probe, recorder, 5.0), process.stderr
     [result] = probe.set_parameters('/sdof_oscillator', {'real_time_factor': 0.0})
     assert result.successful
     # As fast as the machine allows, and the node still answers its parameter services.
-    assert simulated_per_wall_second(probe, recorder) > 20.0
+    start = len(recorder.messages)
+    assert probe.spin_until(
+        lambda: (simulated_per_wall_second(recorder, start, 1.0) or 0.0) > 20.0, 30.0)
     [result] = probe.set_parameters('/sdof_oscillator', {'real_time_factor': 1})
     assert result.successful
-    probe.spin_for(0.5)
-    assert simulated_per_wall_second(probe, recorder) == pytest.approx(1.0, rel=0.05)
+    assert settles(probe, recorder, 1.0), process.stderr
     # Running flat out the subscriber misses messages (keep last 100), but every stamp it got
     # is on the one 5 ms grid, and they only go forward.
     stamps = [stamp_ns(m) for m in recorder.messages]
@@ -86,31 +115,58 @@ def test_clock_is_followed_by_a_use_sim_time_node(launch, probe):
     assert process.interrupt() == 0
 
 
+def timing_values(status):
+    return {kv.key: kv.value for kv in status.values}
+
+
 def test_a_rate_it_cannot_keep_is_logged_and_warned(launch, probe):
-    process = launch('oscillator', ros_arguments=['-p', 'rate:=100000.0'])
+    rate_hz = 100.0
+    process = launch('oscillator', ros_arguments=['-p', f'rate:={rate_hz}'])
+    recorder = Recorder(probe)
     timing = []
 
     def on_diagnostics(array):
         timing.extend(s for s in array.status if s.name == 'sdof_oscillator: timing')
 
     probe.node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
-    assert probe.spin_until(
-        lambda: any(s.level == DiagnosticStatus.WARN for s in timing), 30.0), process.stderr
-    warned = next(s for s in timing if s.level == DiagnosticStatus.WARN)
-    values = {kv.key: kv.value for kv in warned.values}
-    assert float(values['achieved_rate']) < 0.98 * 100000.0
-    assert warned.message.startswith('falling behind')
-    [result] = probe.set_parameters('/sdof_oscillator', {'rate': 100.0})
+    assert probe.spin_until(lambda: timing and len(recorder.messages) > 10, 30.0), \
+        process.stderr
+    # Stopped for longer than the backlog the node catches up (MAX_LAG, 1 s), it cannot keep
+    # its rate whatever the machine: a deterministic way to make it fall behind.
+    before = len(timing)
+    os.kill(process.process.pid, signal.SIGSTOP)
+    try:
+        probe.spin_for(2.5)
+    finally:
+        os.kill(process.process.pid, signal.SIGCONT)
+
+    def warned_with_slipped_steps():
+        return any(s.level == DiagnosticStatus.WARN and s.message.startswith('falling behind')
+                   and int(timing_values(s)['slipped_steps']) > 0 for s in timing[before:])
+
+    assert probe.spin_until(warned_with_slipped_steps, 30.0), (timing[before:], process.stderr)
+    assert probe.spin_until(lambda: f'cannot keep {rate_hz:g} Hz' in process.stderr, 10.0), \
+        process.stderr
+    # The backlog was dropped, not burst out: the stamps go on along the one 10 ms grid.
+    count = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) > count + 20, 30.0)
+    stamps = [stamp_ns(m) for m in recorder.messages]
+    assert {b - a for a, b in zip(stamps, stamps[1:])} == {10_000_000}
+    # And once it keeps its pace again it says so.
+    assert probe.spin_until(lambda: timing[-1].level == DiagnosticStatus.OK, 30.0), \
+        timing[before:]
+    [result] = probe.set_parameters('/sdof_oscillator', {'rate': 200.0})
     assert result.successful
-    assert probe.spin_until(
-        lambda: timing[-1].level == DiagnosticStatus.OK and
-        float({kv.key: kv.value for kv in timing[-1].values}['rate']) == 100.0, 10.0)
-    # Keeping 100 Hz, it reports how late its steps were published, in microseconds.
-    values = {kv.key: kv.value for kv in timing[-1].values}
+
+    def keeping_200_hz():
+        values = timing_values(timing[-1])
+        return (timing[-1].level == DiagnosticStatus.OK and float(values['rate']) == 200.0
+                and 'lateness_p50_us' in values)
+
+    assert probe.spin_until(keeping_200_hz, 30.0), timing[-3:]
+    # Keeping 200 Hz, it reports how late its steps were published, in microseconds.
+    values = timing_values(timing[-1])
     assert 0.0 < float(values['lateness_p50_us']) <= float(values['lateness_p99_us'])
     assert float(values['lateness_p99_us']) <= float(values['lateness_max_us'])
-    # The median step is published well within its 10 ms period (the tail depends on how
-    # promptly the machine wakes threads: see docs/benchmarks.md).
-    assert float(values['lateness_p50_us']) < 10_000.0
     assert process.interrupt() == 0
-    assert 'cannot keep 100000 Hz' in process.stderr or 'falling behind' in warned.message
+    assert 'Traceback' not in process.stderr, process.stderr

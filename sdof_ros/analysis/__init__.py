@@ -17,7 +17,9 @@ Identification of a recorded or live motion (no rclpy).
 
 :func:`read_recording` reads one joint and the recorded diagnostics from a rosbag2;
 :func:`fit_arx` and :func:`fit_decrement` identify omega_n and zeta from samples;
-:func:`analyze` puts them together with the energy and the recorded model into a report.
+:func:`analyze` puts them together with the energy and the recorded model into an
+:class:`AnalysisReport` of typed results, whose :meth:`AnalysisReport.as_dict` is the
+analyze --json object.
 """
 
 from sdof_ros.analysis.bag import read_recording
@@ -26,9 +28,22 @@ from sdof_ros.analysis.bag import RecordingError
 from sdof_ros.analysis.identification import fit_arx
 from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.analysis.report import Analysis
+from sdof_ros.analysis.report import AnalysisReport
 from sdof_ros.analysis.report import analyze
+from sdof_ros.analysis.report import ArxCoefficients
+from sdof_ros.analysis.report import ArxMethod
+from sdof_ros.analysis.report import DecrementMethod
+from sdof_ros.analysis.report import EnergyReport
+from sdof_ros.analysis.report import MethodEstimate
+from sdof_ros.analysis.report import MethodEstimates
+from sdof_ros.analysis.report import ModalPair
+from sdof_ros.analysis.report import ModelComparison
+from sdof_ros.analysis.report import RecordedModel
 
 __all__ = [
-    'analyze', 'fit_arx', 'fit_decrement', 'IdentificationError', 'read_recording',
-    'Recording', 'RecordingError',
+    'Analysis', 'AnalysisReport', 'analyze', 'ArxCoefficients', 'ArxMethod', 'DecrementMethod',
+    'EnergyReport', 'fit_arx', 'fit_decrement', 'IdentificationError', 'MethodEstimate',
+    'MethodEstimates', 'ModalPair', 'ModelComparison', 'read_recording', 'Recording',
+    'RecordedModel', 'RecordingError',
 ]

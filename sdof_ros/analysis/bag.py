@@ -24,6 +24,9 @@ import numpy as np
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import STATE_TOPIC
 
+__all__ = ['DIAGNOSTIC_ARRAY', 'JOINT_STATE', 'read_recording', 'Recording', 'RecordingError',
+           'Status']
+
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 DIAGNOSTIC_ARRAY = 'diagnostic_msgs/msg/DiagnosticArray'
 
@@ -34,7 +37,23 @@ class RecordingError(ValueError):
 
 @dataclass(frozen=True)
 class Status:
-    """One recorded DiagnosticStatus of the diagnostics node."""
+    """
+    One recorded diagnostic_msgs/DiagnosticStatus.
+
+    Parameters
+    ----------
+    stamp_ns : int
+        The array's header stamp in ns, or the bag's receive time if it is unstamped.
+    name : str
+        The status name; the diagnostics node's is 'sdof: <oscillator node>'.
+    hardware_id : str
+        The hardware id; the diagnostics node's is the oscillator node it follows.
+    level : int
+        OK 0, WARN 1, ERROR 2, STALE 3.
+    values : dict of str to str
+        The key-value pairs.
+
+    """
 
     stamp_ns: int
     name: str
@@ -49,7 +68,27 @@ class Recording:
     One joint of a JointState topic, and what the diagnostics said during the recording.
 
     Times are header stamps (the simulation clock) in integer ns; velocity and effort are None
-    when the messages do not carry them.
+    when the messages do not carry them. The samples are in stamp order.
+
+    Parameters
+    ----------
+    path : str
+        The bag.
+    topic : str
+        The sensor_msgs/JointState topic.
+    joint : str
+        The joint's name.
+    stamps_ns : ndarray of int64
+        Header stamps in ns; the recorder's receive times if the messages are unstamped.
+    position : ndarray
+        q at each stamp, in m (rad).
+    velocity : ndarray or None
+        dq/dt, in m/s (rad/s).
+    effort : ndarray or None
+        The force in N (N*m).
+    statuses : list of Status
+        Every DiagnosticStatus recorded on a diagnostic_msgs/DiagnosticArray topic.
+
     """
 
     path: str
@@ -63,7 +102,7 @@ class Recording:
 
     @property
     def times(self):
-        """Return the sample times in s from the first sample."""
+        """Return the sample times in s from the first sample, as an ndarray."""
         return (self.stamps_ns - self.stamps_ns[0]) * 1e-9
 
 
@@ -102,6 +141,11 @@ def read_recording(path, topic=absolute(STATE_TOPIC), joint=None, progress=None)
         The joint name; None takes the first joint of the first message.
     progress : callable or None
         Called as progress(messages_read, messages_total) while reading.
+
+    Returns
+    -------
+    Recording
+        The joint's samples in stamp order, and the recorded statuses.
 
     Raises
     ------

@@ -37,6 +37,12 @@ from sdof_ros.physics.characteristics import Characteristics
 from sdof_ros.physics.characteristics import characterize
 from sdof_ros.physics.system import SdofSystem
 
+__all__ = [
+    'ArxFit', 'consecutive', 'DecrementFit', 'DEFAULT_DAMPING_TOLERANCE', 'energy_decay',
+    'Estimate', 'find_extrema', 'fit_arx', 'fit_decrement', 'free_segment',
+    'IdentificationError', 'sample_time',
+]
+
 # Relative tolerance on zeta = 0 and |zeta| = 1 when naming the regime the data show: an
 # estimate from data never lands exactly on 0 or 1.
 DEFAULT_DAMPING_TOLERANCE = 1e-3
@@ -55,6 +61,22 @@ class Estimate:
     Modal quantities estimated by one method, with their spread (one standard deviation).
 
     Frequencies in rad/s; a quantity the estimate does not have is None.
+
+    Parameters
+    ----------
+    method : str
+        'arx' or 'log_decrement'.
+    natural_frequency : float or None
+        omega_n, rad/s.
+    damping_ratio : float or None
+        zeta.
+    damped_frequency : float or None
+        omega_d, rad/s.
+    log_decrement : float or None
+        delta, the logarithmic decrement per period.
+    natural_frequency_spread, damping_ratio_spread : float or None
+        One standard deviation of omega_n (rad/s) and of zeta.
+
     """
 
     method: str
@@ -68,7 +90,21 @@ class Estimate:
 
 @dataclass(frozen=True)
 class DecrementFit:
-    """The logarithmic-decrement estimate and the extrema it came from."""
+    """
+    The logarithmic-decrement estimate and the extrema it came from.
+
+    Parameters
+    ----------
+    estimate : Estimate
+        omega_n, zeta, omega_d and delta, with their spreads.
+    peak_times : ndarray
+        Times of the extrema, s, refined between the samples.
+    peak_values : ndarray
+        The displacement at the extrema.
+    half_cycles : ndarray of int
+        Each extremum's index in half cycles from the first (a missed one leaves a gap).
+
+    """
 
     estimate: Estimate
     peak_times: np.ndarray
@@ -78,7 +114,35 @@ class DecrementFit:
 
 @dataclass(frozen=True)
 class ArxFit:
-    """The least-squares discrete model, its poles and the continuous system they imply."""
+    """
+    The least-squares discrete model, its poles and the continuous system they imply.
+
+    Parameters
+    ----------
+    estimate : Estimate
+        omega_n, zeta, omega_d and delta, with the spreads of omega_n and zeta.
+    characteristics : Characteristics
+        characterize() of the unit-mass system k/m, c/m, with zeta = 0 and |zeta| = 1 snapped
+        within the tolerance.
+    coefficients : tuple of float
+        (a1, a2, b1, b2); b1 and b2 are 0 when the record has no (varying) force.
+    z_poles : tuple of complex
+        The roots of z^2 - a1 z - a2.
+    s_poles : tuple of complex
+        s = ln(z) / dt, in 1/s.
+    stiffness_per_mass : float
+        k/m = s1 s2, in 1/s^2.
+    damping_per_mass : float
+        c/m = -(s1 + s2), in 1/s.
+    static_compliance : float or None
+        Static deflection per unit force, (b1 + b2) / (1 - a1 - a2): 1/k when forced; None
+        for a free record.
+    rms_residual : float
+        Root mean square of the one-step prediction error, in the unit of the position.
+    rows : int
+        The regression rows: runs of three consecutive samples.
+
+    """
 
     estimate: Estimate
     characteristics: Characteristics
@@ -87,14 +151,31 @@ class ArxFit:
     s_poles: Tuple[complex, complex]
     stiffness_per_mass: float
     damping_per_mass: float
-    # Static deflection per unit force, (b1 + b2) / (1 - a1 - a2): 1/k when forced.
     static_compliance: Optional[float]
     rms_residual: float
     rows: int
 
 
 def sample_time(times):
-    """Return the grid step (s): the median spacing of the stamps."""
+    """
+    Return the grid step: the median spacing of the stamps.
+
+    Parameters
+    ----------
+    times : ndarray
+        Stamps in s, increasing.
+
+    Returns
+    -------
+    float
+        The step in s.
+
+    Raises
+    ------
+    IdentificationError
+        With a single sample, or stamps that do not increase.
+
+    """
     steps = np.diff(times)
     if steps.size == 0:
         raise IdentificationError('too little motion to identify anything: one sample')
@@ -105,7 +186,22 @@ def sample_time(times):
 
 
 def consecutive(times, dt):
-    """Return, per spacing, whether the two samples are neighbours on the grid."""
+    """
+    Return, per spacing, whether the two samples are neighbours on the grid.
+
+    Parameters
+    ----------
+    times : ndarray
+        Stamps in s.
+    dt : float
+        The grid step in s (sample_time).
+
+    Returns
+    -------
+    ndarray of bool, shape (len(times) - 1,)
+        True where times[i + 1] - times[i] is dt, to within a nanosecond or 0.1 % of dt.
+
+    """
     # Integer-ns stamps of k/rate differ from dt by at most a nanosecond.
     return np.abs(np.diff(times) - dt) <= max(2e-9, 1e-3 * dt)
 
@@ -125,18 +221,29 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
     Parameters
     ----------
     times, position, force : array_like
-        Stamps (s), coordinate and applied force at each sample.
+        Stamps (s), coordinate (m or rad) and applied force (N or N*m) at each sample.
     tolerance : float
         Relative tolerance for naming zeta = 0 and zeta = 1.
 
     Returns
     -------
     ArxFit
+        The coefficients, the poles and the continuous system they imply.
 
     Raises
     ------
     IdentificationError
         With too few rows, no motion, or poles no sampled second-order system has.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from sdof_ros.physics.offline import exact_response
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> rows = exact_response(SdofSystem(1.0, 100.0, 1.0), dt=0.01, steps=500, position=0.1)
+    >>> fit = fit_arx(rows[:, 0], rows[:, 1], np.zeros(len(rows)))
+    >>> round(fit.estimate.natural_frequency, 6), round(fit.estimate.damping_ratio, 6)
+    (10.0, 0.05)
 
     """
     t, x, f = (np.asarray(a, dtype=float) for a in (times, position, force))
@@ -249,7 +356,20 @@ def _spreads(a1, a2, dt, covariance):
 
 
 def free_segment(force):
-    """Return the index where the force last changed: the motion after it is free."""
+    """
+    Return the index where the force last changed: the motion after it is free.
+
+    Parameters
+    ----------
+    force : array_like
+        The applied force at each sample.
+
+    Returns
+    -------
+    int
+        The first sample of the last run of equal forces; 0 if the force never changes.
+
+    """
     f = np.asarray(force, dtype=float)
     changes = np.flatnonzero(f[1:] != f[:-1])
     return int(changes[-1] + 1) if changes.size else 0
@@ -260,7 +380,25 @@ def find_extrema(times, displacement, dt):
     Return (times, values) of the extrema of a sampled displacement, refined by a parabola.
 
     Maxima above zero and minima below it, each from three consecutive samples; the parabola
-    through them puts the extremum between the samples.
+    through them puts the extremum between the samples. Extrema smaller than a billionth of
+    the largest are left out as rounding noise.
+
+    Parameters
+    ----------
+    times : array_like
+        Stamps in s.
+    displacement : array_like
+        The displacement from the equilibrium.
+    dt : float
+        The grid step in s (sample_time).
+
+    Returns
+    -------
+    times : ndarray
+        The refined times of the extrema, in s.
+    values : ndarray
+        The refined displacement at each.
+
     """
     t, y = np.asarray(times, dtype=float), np.asarray(displacement, dtype=float)
     if y.size < 3:
@@ -297,6 +435,7 @@ def fit_decrement(times, displacement):
     Returns
     -------
     DecrementFit
+        The estimate and the extrema it came from.
 
     Raises
     ------
@@ -342,12 +481,30 @@ def fit_decrement(times, displacement):
 
 def energy_decay(times, energy, period=None):
     """
-    Fit ln E(t) by least squares; return (decay rate in 1/s, fraction lost per period, E(t_0)).
+    Fit ln E(t) by least squares: the rate at which the stored energy decays.
 
     For a lightly damped oscillator E falls as exp(-2 zeta omega_n t) on average. Samples with
-    no stored energy are left out. The fraction is None without a period; all three are None
-    with fewer than two samples that store energy. E(t_0) is the fitted line's value at the
-    first sample, for drawing it.
+    no stored energy are left out; with fewer than two samples that store energy, all three
+    results are None.
+
+    Parameters
+    ----------
+    times : array_like
+        Stamps in s.
+    energy : array_like
+        The stored (kinetic + potential) energy at each sample, in J.
+    period : float or None
+        A period in s, for the fraction lost per period.
+
+    Returns
+    -------
+    rate : float or None
+        The decay rate in 1/s.
+    loss : float or None
+        The fraction of the energy lost per period; None without a period.
+    initial : float or None
+        E(t_0) in J: the fitted line's value at the first sample, for drawing it.
+
     """
     t, e = np.asarray(times, dtype=float), np.asarray(energy, dtype=float)
     keep = e > 0.0

@@ -18,13 +18,24 @@ import math
 
 import numpy as np
 
+__all__ = ['amplitude_spectrum', 'fitted_free_response', 'plot']
+
 
 def fitted_free_response(analysis):
     """
-    Return (times, displacement, envelope or None) of the identified model's free motion.
+    Return the identified model's free motion, from the recorded state where it becomes free.
 
-    It starts from the recorded state where the motion becomes free. The envelope
-    +-A exp(sigma t) exists where the poles are complex.
+    Parameters
+    ----------
+    analysis : Analysis
+        What analyze() found.
+
+    Returns
+    -------
+    (ndarray, ndarray, ndarray or None)
+        The times (s) from analysis.free_start on, the displacement from the equilibrium, and
+        the envelope +-A exp(sigma t), which exists only where the poles are complex.
+
     """
     t, x, v = analysis.times, analysis.recording.position, analysis.velocity
     start = analysis.free_start
@@ -47,7 +58,22 @@ def fitted_free_response(analysis):
 
 
 def amplitude_spectrum(times, displacement):
-    """Return (frequencies in Hz, single-sided amplitude) of a Hann-windowed record."""
+    """
+    Return the single-sided amplitude spectrum of a Hann-windowed record.
+
+    Parameters
+    ----------
+    times : array_like
+        Sample times on a uniform grid, in s.
+    displacement : array_like
+        The samples; their mean is taken out.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        The frequencies in Hz, and the amplitude at each, in the units of displacement.
+
+    """
     y = np.asarray(displacement, dtype=float) - np.mean(displacement)
     dt = float(np.median(np.diff(times)))
     window = np.hanning(y.size)
@@ -58,18 +84,29 @@ def amplitude_spectrum(times, displacement):
 
 
 def plot(analysis, path):
-    """Write the PNG: x(t) with the fitted envelope, phase portrait, energy, spectrum."""
+    """
+    Write the PNG: x(t) with the fitted envelope, phase portrait, energy, spectrum.
+
+    Parameters
+    ----------
+    analysis : Analysis
+        What analyze() found.
+    path : str or path-like
+        Where to write the PNG (1200 x 800 pixels).
+
+    """
     import matplotlib
     matplotlib.use('Agg')
     from matplotlib import pyplot
 
     report = analysis.report
+    ch = report.characteristics
     t, x, v = analysis.times, analysis.recording.position, analysis.velocity
     figure, axes = pyplot.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
     figure.suptitle(
-        f'{report["topic"]} [{report["joint"]}]: {report["regime"].replace("_", " ")}, '
-        f'omega_n = {_text(report["natural_frequency"])} rad/s, '
-        f'zeta = {_text(report["damping_ratio"])}')
+        f'{report.topic} [{report.joint}]: {ch.regime.replace("_", " ")}, '
+        f'omega_n = {_text(ch.natural_frequency)} rad/s, '
+        f'zeta = {_text(ch.damping_ratio)}')
 
     motion = axes[0, 0]
     motion.plot(t, x, color='tab:blue', linewidth=1.0, label='recorded')
@@ -97,12 +134,12 @@ def plot(analysis, path):
     phase.legend(loc='upper right', fontsize='small')
 
     energy = axes[1, 0]
-    unit = report['energy']['unit']
+    unit = report.energy.unit
     energy.plot(t, analysis.energy, color='tab:green', linewidth=1.0, label='recorded')
-    rate = report['energy']['decay_rate']
+    rate = report.energy.decay_rate
     if rate is not None:
-        free = t >= report['energy']['free_from']
-        energy.plot(t[free], report['energy']['fitted_at_free_from'] * np.exp(
+        free = t >= report.energy.free_from
+        energy.plot(t[free], report.energy.fitted_at_free_from * np.exp(
             -rate * (t[free] - t[free][0])), color='tab:red', linestyle='--', linewidth=1.0,
             label=f'fit exp(-{rate:.4g} t)')
         if np.all(analysis.energy > 0.0) and rate > 0.0:
@@ -113,7 +150,7 @@ def plot(analysis, path):
     spectrum = axes[1, 1]
     frequencies, amplitude = amplitude_spectrum(t, x)
     spectrum.plot(frequencies, amplitude, color='tab:blue', linewidth=1.0)
-    damped = report['damped_frequency']
+    damped = ch.damped_frequency
     if damped is not None:
         spectrum.axvline(damped / (2.0 * math.pi), color='tab:red', linestyle='--',
                          label=f'estimated damped frequency {damped / (2.0 * math.pi):.4g} Hz')

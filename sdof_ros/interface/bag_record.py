@@ -23,9 +23,30 @@ from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import GLOBAL_TOPICS
 from sdof_ros.interface.names import NAMESPACED_TOPICS
 
+__all__ = ['record_command', 'recorder', 'recording_arguments', 'topics']
+
 
 def topics(namespaces=('',)):
-    """Return the absolute topic names of oscillators in the given namespaces."""
+    """
+    Return the absolute topic names of oscillators in the given namespaces.
+
+    Parameters
+    ----------
+    namespaces : sequence of str
+        The oscillators' namespaces; '' is the root.
+
+    Returns
+    -------
+    list of str
+        Each namespace's sdof/ topics, then /diagnostics and /clock, once.
+
+    Examples
+    --------
+    >>> topics(['a'])  # doctest: +NORMALIZE_WHITESPACE
+    ['/a/sdof/state', '/a/sdof/force', '/a/sdof/impulse', '/a/sdof/regime',
+     '/diagnostics', '/clock']
+
+    """
     # The diagnostics aggregate on one absolute topic; /clock is there only with
     # publish_clock, and ros2 bag record picks it up when it appears.
     names = [absolute(topic, namespace) for namespace in namespaces
@@ -34,13 +55,37 @@ def topics(namespaces=('',)):
 
 
 def record_command(namespaces=('',), output=''):
-    """Return the argv of ros2 bag record for those namespaces (output '' lets it choose)."""
+    """
+    Return the argv of ros2 bag record for oscillators in the given namespaces.
+
+    Parameters
+    ----------
+    namespaces : sequence of str
+        The oscillators' namespaces; '' is the root.
+    output : str
+        The bag to write; '' lets ros2 bag record choose a name.
+
+    Returns
+    -------
+    list of str
+        ros2 bag record, the topics, then --output if one is given.
+
+    """
     command = ['ros2', 'bag', 'record', *topics(namespaces)]
     return command + (['--output', output] if output else [])
 
 
 def recording_arguments():
-    """Return the record and bag launch arguments."""
+    """
+    Return the record and bag launch arguments; imports launch.
+
+    Returns
+    -------
+    list of launch.actions.DeclareLaunchArgument
+        record (true or false, default false) and bag (the output, default: ros2 bag
+        record's own name).
+
+    """
     from launch.actions import DeclareLaunchArgument
     return [
         DeclareLaunchArgument('record', default_value='false', choices=['true', 'false'],
@@ -52,9 +97,20 @@ def recording_arguments():
 
 def recorder(namespaces=None):
     """
-    Return the action that runs ros2 bag record when record:=true.
+    Return the action that runs ros2 bag record when record:=true; imports launch.
 
-    namespaces None takes the one namespace of the namespace launch argument.
+    Parameters
+    ----------
+    namespaces : sequence of str or None
+        The oscillators' namespaces; None takes the one namespace of the namespace launch
+        argument.
+
+    Returns
+    -------
+    launch.actions.OpaqueFunction
+        Runs ros2 bag record of those namespaces' topics into the bag launch argument,
+        conditioned on the record launch argument.
+
     """
     from launch.actions import ExecuteProcess
     from launch.actions import OpaqueFunction

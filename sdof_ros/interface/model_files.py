@@ -20,6 +20,8 @@ import sys
 from ament_index_python.packages import get_package_share_directory
 from ament_index_python.packages import PackageNotFoundError
 
+__all__ = ['MODELS_SUBDIRECTORY', 'resolve_model_path']
+
 MODELS_SUBDIRECTORY = os.path.join('config', 'models')
 
 
@@ -28,8 +30,21 @@ def resolve_model_path(path):
     Return the file a model_file value names.
 
     A path that exists (absolute, or relative to the working directory) is taken as it is;
-    otherwise a bare name such as `lever.yaml` is looked up in share/sdof_ros/config/models.
-    A name found nowhere is returned unchanged, for the loader to report.
+    otherwise a bare name such as `lever.yaml` is looked up in share/sdof_ros/config/models,
+    found through the ament index (AMENT_PREFIX_PATH) or, when that is unset, under the
+    interpreter's prefix.
+
+    Parameters
+    ----------
+    path : str
+        The model_file value; ``~`` is expanded.
+
+    Returns
+    -------
+    str
+        The file to load; a name found nowhere is returned unchanged (after ``~``
+        expansion), for the loader to report.
+
     """
     expanded = os.path.expanduser(path)
     if os.path.exists(expanded) or os.path.isabs(expanded):

@@ -19,6 +19,12 @@ Relative names resolve in the node's namespace (and follow remapping); the absol
 shared by every namespace, as ROS tools expect them.
 """
 
+__all__ = [
+    'absolute', 'CLOCK_TOPIC', 'DIAGNOSTICS_NODE', 'DIAGNOSTICS_TOPIC', 'FORCE_TOPIC',
+    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'NAMESPACED_TOPICS', 'OSCILLATOR_NODE', 'PAUSE_SERVICE',
+    'READOUT_NODE', 'REGIME_TOPIC', 'RESET_SERVICE', 'STATE_TOPIC',
+]
+
 OSCILLATOR_NODE = 'sdof_oscillator'
 DIAGNOSTICS_NODE = 'sdof_diagnostics'
 READOUT_NODE = 'sdof_readout'

@@ -16,14 +16,17 @@
 Parameter specifications and their rules, independent of rclpy.
 
 Each node lists its parameters as ParameterSpec rows; the ROS shell turns them into declared
-parameters with ParameterDescriptors, and every value reaching a node passes
-ParameterSpec.check first, so the rules and their messages live in one place.
+parameters with ParameterDescriptors, simulate turns the offline ones into command-line
+options, the README's tables are generated from them, and every value reaching a node or
+simulate passes ParameterSpec.check first, so the rules and their messages live in one place.
 """
 
 import array
 from dataclasses import dataclass
 import math
 from typing import Callable, Optional
+
+__all__ = ['node_name_or_empty', 'non_empty', 'ParameterSpec', 'validate']
 
 
 @dataclass(frozen=True)
@@ -33,6 +36,32 @@ class ParameterSpec:
 
     The type is the type of the default. A floating-point parameter accepts an integer (as
     people type `2` in `ros2 param set` or a YAML file) and stores it as a float.
+
+    Parameters
+    ----------
+    name : str
+        The ROS parameter name, such as ``excitation.amplitude``.
+    default : float, int, bool, str or list of float
+        The value before anyone sets one; its type is the parameter's type.
+    description : str
+        What the parameter means, in a sentence or two (the ParameterDescriptor's
+        description and the README's).
+    unit : str
+        The unit of the values, empty for none.
+    minimum, maximum : float, optional
+        Bounds of a number; the minimum is excluded when exclusive_minimum.
+    exclusive_minimum : bool
+        The minimum itself is not allowed.
+    read_only : bool
+        Declared read-only: set at start-up only.
+    rule : callable, optional
+        Called with a value of the right type; returns why it is not allowed, or None.
+    rule_text : str
+        That rule in words, for messages and documentation.
+    offline : bool
+        The parameter means something without a running node, so simulate takes it as an
+        option.
+
     """
 
     name: str
@@ -45,14 +74,28 @@ class ParameterSpec:
     read_only: bool = False
     rule: Optional[Callable[[object], Optional[str]]] = None
     rule_text: str = ''
+    offline: bool = False
 
     @property
     def kind(self):
         """Return the Python type of the values: float, int, bool or str."""
         return type(self.default)
 
-    def describe_rule(self):
-        """Return the rule in words, e.g. 'a finite number > 0 (kg)'."""
+    def describe_rule(self, with_unit=True):
+        """
+        Return the rule in words, e.g. 'a finite number > 0 (kg)'.
+
+        Parameters
+        ----------
+        with_unit : bool
+            Append the unit in parentheses, as the messages of check do.
+
+        Returns
+        -------
+        str
+            The rule.
+
+        """
         if self.kind is float or self.kind is int:
             noun = 'a finite number' if self.kind is float else 'an integer'
             bounds = []
@@ -66,10 +109,75 @@ class ParameterSpec:
                     list: 'a list of finite numbers'}[self.kind]
         if self.rule_text:
             text += ', ' + self.rule_text
-        return text + (f' ({self.unit})' if self.unit else '')
+        return text + (f' ({self.unit})' if self.unit and with_unit else '')
+
+    def from_text(self, text):
+        """
+        Return the value a command-line text spells, in the parameter's type.
+
+        Parameters
+        ----------
+        text : str
+            A number, an integer, ``true`` or ``false``, a string, or comma-separated numbers
+            for a list (blank items are skipped, so ``''`` is the empty list).
+
+        Returns
+        -------
+        object
+            The value; the text itself when it spells no value of the type, so that check
+            rejects it with the parameter's name and rule rather than a parser's message.
+
+        """
+        try:
+            if self.kind is float:
+                return float(text)
+            if self.kind is int:
+                return int(text)
+            if self.kind is list:
+                return [float(part) for part in text.split(',') if part.strip()]
+        except ValueError:
+            return text
+        if self.kind is bool:
+            return {'true': True, 'false': False}.get(text.strip().lower(), text)
+        return text
+
+    def as_text(self, value):
+        """
+        Return a value as from_text reads it back.
+
+        Parameters
+        ----------
+        value : object
+            A value of the parameter's type.
+
+        Returns
+        -------
+        str
+            Such as ``1.5``, ``true`` or ``0.0,2.0``.
+
+        """
+        if self.kind is list:
+            return ','.join(repr(float(v)) for v in value)
+        if self.kind is bool:
+            return 'true' if value else 'false'
+        return str(value)
 
     def coerce(self, value):
-        """Return the value in the parameter's type where that loses nothing, else unchanged."""
+        """
+        Return the value in the parameter's type where that loses nothing, else unchanged.
+
+        Parameters
+        ----------
+        value : object
+            As it arrived: an integer for a double, a tuple or array for a list.
+
+        Returns
+        -------
+        object
+            A float for an integer that converts exactly, a list of floats for a sequence of
+            numbers; anything else unchanged, for check to judge.
+
+        """
         if self.kind is float and isinstance(value, int) and not isinstance(value, bool):
             as_float = float(value)
             if as_float == value:
@@ -80,7 +188,21 @@ class ParameterSpec:
         return value
 
     def check(self, value):
-        """Return None when the value obeys the rule, else the reason, naming the parameter."""
+        """
+        Return None when the value obeys the rule, else the reason, naming the parameter.
+
+        Parameters
+        ----------
+        value : object
+            A candidate value (after coerce).
+
+        Returns
+        -------
+        str or None
+            Such as ``mass must be a finite number > 0 (kg or kg*m^2), got -1.0: below the
+            minimum``.
+
+        """
         reason = self._violation(value)
         if reason is None:
             return None
@@ -117,6 +239,11 @@ def validate(specs, values):
     values : dict
         Name to value; names without a spec are ignored.
 
+    Returns
+    -------
+    str or None
+        The reason of the first spec (in their order) whose value breaks its rule.
+
     """
     for spec in specs:
         if spec.name in values:
@@ -127,12 +254,38 @@ def validate(specs, values):
 
 
 def non_empty(value):
-    """Rule: a string with something in it."""
+    """
+    Rule: a string with something in it.
+
+    Parameters
+    ----------
+    value : str
+        The candidate.
+
+    Returns
+    -------
+    str or None
+        'empty' for a string of nothing but white space.
+
+    """
     return None if value.strip() else 'empty'
 
 
 def node_name_or_empty(value):
-    """Rule: empty, or a ROS node name, relative or fully qualified."""
+    """
+    Rule: empty, or a ROS node name, relative or fully qualified.
+
+    Parameters
+    ----------
+    value : str
+        The candidate, such as ``sdof_oscillator`` or ``/robot/sdof_oscillator``.
+
+    Returns
+    -------
+    str or None
+        'not a valid node name' when a part is empty or not an identifier.
+
+    """
     if value == '':
         return None
     body = value[1:] if value.startswith('/') else value

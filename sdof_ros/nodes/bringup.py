@@ -43,7 +43,20 @@ def _seconds(stamp):
 
 
 class Readout(Node):
-    """Node sdof_readout: prints t, x, dx/dt, regime and damping ratio once a second."""
+    """
+    Node sdof_readout: prints t, x, dx/dt, regime and damping ratio once a second.
+
+    t counts from the first state message; regime and damping ratio stay '?' until
+    sdof/regime and /diagnostics have told them. Nothing is printed before the first state.
+
+    Parameters
+    ----------
+    out : file-like, optional
+        Where the lines go; standard output by default.
+    **kwargs
+        Passed on to rclpy.node.Node.
+
+    """
 
     def __init__(self, out=sys.stdout, **kwargs):
         super().__init__(READOUT_NODE, **kwargs)
@@ -83,7 +96,20 @@ class Readout(Node):
 
 
 def main(args=None):
-    """Run oscillator, diagnostics and readout until Ctrl-C (or --duration seconds)."""
+    """
+    Run oscillator, diagnostics and readout until Ctrl-C (or --duration seconds).
+
+    Parameters
+    ----------
+    args : list of str, optional
+        Command-line arguments, the program name first; sys.argv by default.
+
+    Returns
+    -------
+    int
+        The process exit status.
+
+    """
     args = sys.argv if args is None else args
     parser = argparse.ArgumentParser(
         description='Run sdof_oscillator and sdof_diagnostics in one process.')

@@ -17,10 +17,10 @@
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 from diagnostic_msgs.msg import KeyValue
-from rcl_interfaces.msg import ParameterEvent
-from rcl_interfaces.msg import ParameterType
 from rclpy.node import Node
+from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.parameter_event_handler import ParameterEventHandler
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import qos_profile_parameter_events
 from rclpy.qos import QoSProfile
@@ -48,19 +48,11 @@ REGIME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 _LEVELS = {ASYMPTOTICALLY_STABLE: DiagnosticStatus.OK, MARGINALLY_STABLE: DiagnosticStatus.WARN}
 
 
-def resolve_node_name(name, namespace):
-    """Return the fully qualified name of a node given relative to a namespace."""
-    if name.startswith('/'):
-        return name
-    return namespace.rstrip('/') + '/' + name
-
-
-def _double_from(value):
-    """Return a ParameterValue message's number, or None if it holds no number."""
-    if value.type == ParameterType.PARAMETER_DOUBLE:
-        return value.double_value
-    if value.type == ParameterType.PARAMETER_INTEGER:
-        return float(value.integer_value)
+def _number_from(value):
+    """Return a ParameterValue message's number as a float, or None if it holds no number."""
+    number = parameter_value_to_python(value)
+    if isinstance(number, (int, float)) and not isinstance(number, bool):
+        return float(number)
     return None
 
 
@@ -69,9 +61,24 @@ class Diagnostics(Node):
     Node sdof_diagnostics: publishes /diagnostics once a second and at once after a change.
 
     With a target it reads mass, stiffness and damping from the target's GetParameters service
-    at start-up and then follows /parameter_events; with target_node empty it uses its own
-    parameters of those names. sdof/regime carries the regime, latched.
+    at start-up and then follows their changes on /parameter_events through rclpy's
+    ParameterEventHandler; with target_node empty it uses its own parameters of those names.
+    sdof/regime carries the regime, latched.
+
+    Parameters
+    ----------
+    **kwargs
+        Passed on to rclpy.node.Node (context, parameter_overrides, ...).
+
+    Raises
+    ------
+    sdof_ros.nodes.parameter_gate.ParameterStartupError
+        When a parameter given at start-up breaks its rule.
+
     """
+
+    # So that destroy_node works whatever point the constructor reached.
+    _parameter_events = None
 
     def __init__(self, **kwargs):
         super().__init__(DIAGNOSTICS_NODE, **kwargs)
@@ -84,19 +91,35 @@ class Diagnostics(Node):
         self._characteristics = None
         self._standalone = not target
         if target:
-            self.target = resolve_node_name(target, self.get_namespace())
             self._coefficients = {}
             self._updated_since_request = set()
+            self._changed_by_event = False
             self._request_in_flight = False
+            self._parameter_events = ParameterEventHandler(
+                self, qos_profile=qos_profile_parameter_events)
+            handles = [self._parameter_events.add_parameter_callback(
+                name, target, self._on_coefficient_event) for name in COEFFICIENTS]
+            # The handler resolves a relative name in this node's namespace, as the
+            # GetParameters client below and every ROS name do.
+            self.target = handles[0].node_name
+            # The handler calls the parameter callbacks of an event first and then the event
+            # callbacks: updating once per event keeps an atomic change of several
+            # coefficients from being reported half applied.
+            self._parameter_events.add_parameter_event_callback(self._on_event_handled)
             self._parameter_client = AsyncParameterClient(self, self.target)
-            self.create_subscription(ParameterEvent, '/parameter_events',
-                                     self._on_parameter_event, qos_profile_parameter_events)
             self._poll_timer = self.create_timer(0.1, self._request_coefficients)
         else:
             self.target = self.get_fully_qualified_name()
             self._coefficients = {name: self._gate.values[name] for name in COEFFICIENTS}
         self.create_timer(PUBLISH_PERIOD, self.publish)
         self._update()
+
+    def destroy_node(self):
+        """Destroy the parameter event handler's subscription, then the node."""
+        if self._parameter_events is not None:
+            self._parameter_events.destroy()
+            self._parameter_events = None
+        super().destroy_node()
 
     def _on_parameters(self, changed):
         if self._standalone:
@@ -119,7 +142,7 @@ class Diagnostics(Node):
         if response is None or len(response.values) != len(COEFFICIENTS):
             return
         for name, value in zip(COEFFICIENTS, response.values):
-            number = _double_from(value)
+            number = _number_from(value)
             # A change seen on /parameter_events while the request was out is newer.
             if number is not None and name not in self._updated_since_request:
                 self._coefficients[name] = number
@@ -127,18 +150,16 @@ class Diagnostics(Node):
             self._poll_timer.cancel()
         self._update()
 
-    def _on_parameter_event(self, event):
-        if event.node != self.target:
-            return
-        changed = False
-        for parameter in list(event.new_parameters) + list(event.changed_parameters):
-            if parameter.name in COEFFICIENTS:
-                number = _double_from(parameter.value)
-                if number is not None:
-                    self._coefficients[parameter.name] = number
-                    self._updated_since_request.add(parameter.name)
-                    changed = True
-        if changed:
+    def _on_coefficient_event(self, parameter):
+        number = _number_from(parameter.value)
+        if number is not None:
+            self._coefficients[parameter.name] = number
+            self._updated_since_request.add(parameter.name)
+            self._changed_by_event = True
+
+    def _on_event_handled(self, event):
+        if self._changed_by_event:
+            self._changed_by_event = False
             self._update()
 
     def _update(self):
@@ -153,7 +174,17 @@ class Diagnostics(Node):
         self.publish()
 
     def status(self):
-        """Return the DiagnosticStatus for the target as it stands."""
+        """
+        Return the DiagnosticStatus for the target as it stands.
+
+        Returns
+        -------
+        diagnostic_msgs.msg.DiagnosticStatus
+            Named 'sdof: <target>' with the target as hardware_id: STALE until mass,
+            stiffness and damping are all known, then OK, WARN or ERROR by stability, with
+            the characteristics as key-value pairs.
+
+        """
         status = DiagnosticStatus(name=f'sdof: {self.target}', hardware_id=self.target)
         ch = self._characteristics
         if ch is None:
@@ -177,5 +208,18 @@ class Diagnostics(Node):
 
 
 def main(args=None):
-    """Run the sdof_diagnostics node until Ctrl-C."""
+    """
+    Run the sdof_diagnostics node until Ctrl-C.
+
+    Parameters
+    ----------
+    args : list of str, optional
+        Command-line arguments (with --ros-args); sys.argv by default.
+
+    Returns
+    -------
+    int
+        The process exit status.
+
+    """
     return run_nodes(lambda: [Diagnostics()], args=args)

@@ -15,13 +15,13 @@
 """The oscillator node: integrates the equivalent SDOF model and publishes its state."""
 
 import math
+import sys
 import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 from diagnostic_msgs.msg import KeyValue
-import numpy as np
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
@@ -47,10 +47,9 @@ from sdof_ros.nodes.state_message import StateSerializer
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
 from sdof_ros.physics.integrator import ExactIntegrator
-from sdof_ros.realtime.clock import Pacer
 from sdof_ros.realtime.clock import SimulationClock
-from sdof_ros.realtime.force_hold import force_rejection
-from sdof_ros.realtime.force_hold import HeldForce
+from sdof_ros.realtime.force_hold import ExternalForce
+from sdof_ros.realtime.stepper import Stepper
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
@@ -58,28 +57,35 @@ from std_srvs.srv import Trigger
 
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
-PAUSED_POLL_PERIOD = 0.02  # s
-# The lock is released between batches, so parameters and services are served even when the
-# loop runs flat out (real_time_factor 0) or is catching up.
-MAX_STEPS_PER_BATCH = 1000
-# A backlog deeper than this much wall time is dropped: the simulation then runs slower than
-# the wall clock (stamps stay uniform), which is logged and reported as WARN on /diagnostics.
-MAX_LAG = 1.0  # s
 TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
-BEHIND_RATIO = 0.98  # an achieved step rate below this share of the target is reported
+# Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
+# thread must not wait that long behind an executor callback at its deadline.
+SWITCH_INTERVAL = 1e-4  # s
 
 
 class Oscillator(Node):
     """
     Node sdof_oscillator: one exact step and one sdof/state message per period.
 
-    A dedicated thread paces the steps against the monotonic clock (deadline k is start +
-    k/rate, so lateness never accumulates) and publishes; the executor serves parameters,
-    services and the force subscriptions on its own thread. A parameter change swaps the
-    discretised model between two steps, under a lock, keeping position and velocity.
+    A dedicated thread runs the Stepper (pacing against the monotonic clock, the backlog
+    policy and the timing statistics), which calls back for each step to integrate and
+    publish; the executor serves parameters, services and the force subscriptions on its own
+    thread. A parameter change swaps the discretised model between two steps, under a lock,
+    keeping position and velocity.
 
     Message k carries the state at t_k and the force f_k in effect then; the step to t_k+1
     holds f_k (zero-order hold), so the force a controller sends shows in the next message.
+
+    Parameters
+    ----------
+    **kwargs
+        Passed to rclpy.node.Node (parameter_overrides, context, namespace...).
+
+    Raises
+    ------
+    sdof_ros.nodes.parameter_gate.ParameterStartupError
+        If a parameter given at start-up breaks its rule.
+
     """
 
     def __init__(self, **kwargs):
@@ -90,9 +96,7 @@ class Oscillator(Node):
                                    on_change=self._on_parameters)
         values = self._gate.values
         self._topic_force = 0.0  # the held sdof/force value in effect at the current stamp
-        self._held_force = HeldForce(values['force_timeout'])
-        self._pending_impulse = 0.0
-        self._paused = False
+        self._external_force = ExternalForce(values['force_limit'], values['force_timeout'])
         self._reset_pending = False
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
@@ -100,8 +104,8 @@ class Oscillator(Node):
         # With /clock published the simulation owns time and starts it at 0, as Gazebo does.
         start_ns = 0 if values['publish_clock'] else self.get_clock().now().nanoseconds
         self._sim_clock = SimulationClock(start_ns, values['rate'])
-        self._real_time_factor = values['real_time_factor']
-        self._pacer = Pacer(self._sim_clock.period)
+        self._stepper = Stepper(self._advance, values['rate'], values['real_time_factor'],
+                                on_drop=self._on_backlog_dropped)
         # The state is published as bytes serialized once and patched per step, a third of
         # the cost of publishing a message object.
         self._state_serializer = StateSerializer(values['joint_name'])
@@ -119,10 +123,6 @@ class Oscillator(Node):
             self._clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, 10)
         self._diagnostics_publisher = self.create_publisher(
             DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        self._steps_done = 0
-        self._slipped_steps = 0
-        self._lateness = []  # s, publish time minus deadline, since the last timing report
-        self._timing_window = (time.monotonic(), 0, 0)
         self.create_timer(TIMING_PERIOD, self._publish_timing)
         self.create_service(Trigger, RESET_SERVICE, self._on_reset)
         self.create_service(SetBool, PAUSE_SERVICE, self._on_pause)
@@ -130,20 +130,30 @@ class Oscillator(Node):
         # Set whenever the pacing changes, so a thread asleep until an old deadline wakes.
         self._wake = threading.Event()
         self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
+        self._previous_switch_interval = None
         self._overflow_reported = False
         if self._pending_model is not None:
             self._apply_model()
 
     def start(self):
-        """Start stepping: the first message carries the initial condition at t_0."""
+        """
+        Start stepping: the first message carries the initial condition at t_0.
+
+        The process's GIL switch interval is SWITCH_INTERVAL while the stepping runs.
+        """
+        self._previous_switch_interval = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL)
         self._thread.start()
 
     def stop(self):
-        """Stop stepping and wait for the stepping thread."""
+        """Stop stepping, wait for the stepping thread and restore the GIL switch interval."""
         self._stop_event.set()
         self._wake.set()
         if self._thread.is_alive():
             self._thread.join()
+        if self._previous_switch_interval is not None:
+            sys.setswitchinterval(self._previous_switch_interval)
+            self._previous_switch_interval = None
 
     def _check(self, values, names):
         # A model file being set is read and reduced here, so that a bad one is rejected
@@ -173,29 +183,28 @@ class Oscillator(Node):
         if not result.successful:
             self.get_logger().error(f'model coefficients rejected: {result.reason}')
 
-    def _screened(self, message, topic):
-        reason = force_rejection(message.data, self._gate.values['force_limit'])
-        if reason is not None:
-            self.get_logger().warning(f'dropped a message on {topic}: {reason}',
-                                      throttle_duration_sec=1.0)
-        return reason is None
+    def _warn_dropped(self, topic, reason):
+        self.get_logger().warning(f'dropped a message on {topic}: {reason}',
+                                  throttle_duration_sec=1.0)
 
     def _on_force(self, message):
-        if self._screened(message, FORCE_TOPIC):
-            with self._lock:
-                self._held_force.receive(message.data, time.monotonic())
+        with self._lock:
+            reason = self._external_force.receive_force(message.data)
+        if reason is not None:
+            self._warn_dropped(FORCE_TOPIC, reason)
 
     def _on_impulse(self, message):
-        if self._screened(message, IMPULSE_TOPIC):
-            with self._lock:
-                self._pending_impulse += message.data
+        with self._lock:
+            reason = self._external_force.receive_impulse(message.data)
+        if reason is not None:
+            self._warn_dropped(IMPULSE_TOPIC, reason)
 
     def _on_reset(self, request, response):
         values = self._gate.values
         with self._lock:
             self._integrator.reset(values['initial_position'], values['initial_velocity'])
             self._reset_pending = True
-            self._pending_impulse = 0.0
+            self._external_force.take_impulse()  # dropped: they were meant for the old motion
             self._overflow_reported = False
         response.success = True
         response.message = (f'reset to position {values["initial_position"]!r}, velocity '
@@ -204,10 +213,9 @@ class Oscillator(Node):
 
     def _on_pause(self, request, response):
         with self._lock:
-            if self._paused and not request.data:
-                # Resume on a fresh deadline grid: the paused time is not caught up.
-                self._restart_pacing()
-            self._paused = bool(request.data)
+            # Resumed on a fresh deadline grid: the paused time is not caught up.
+            self._stepper.set_paused(request.data)
+        self._wake.set()
         response.success = True
         response.message = 'paused' if request.data else 'running'
         return response
@@ -227,87 +235,50 @@ class Oscillator(Node):
             if 'rate' in changed:
                 self._sim_clock.set_rate(values['rate'])
             if changed.keys() & {'rate', 'real_time_factor'}:
-                self._restart_pacing()
+                self._stepper.set_pacing(values['rate'], values['real_time_factor'])
+                # The stepping thread may be asleep until a deadline of the old pacing.
+                self._wake.set()
             if values['publish_clock'] and self._clock_publisher is None:
                 self._clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, 10)
-            self._held_force.timeout = values['force_timeout']
+            self._external_force.force_limit = values['force_limit']
+            self._external_force.timeout = values['force_timeout']
 
-    def _restart_pacing(self):
-        # Called with the lock held; the stepping thread reads the factor only under it.
-        self._real_time_factor = self._gate.values['real_time_factor']
-        if self._real_time_factor > 0.0:
-            self._pacer.restart(self._sim_clock.period / self._real_time_factor)
-        self._timing_window = (time.monotonic(), self._steps_done, self._slipped_steps)
-        self._lateness = []
-        self._wake.set()
-
-    def _due_steps(self):
-        """Return how many steps to run now, dropping a backlog deeper than MAX_LAG."""
-        if self._paused:
-            return 0
-        if self._real_time_factor == 0.0:
-            return MAX_STEPS_PER_BATCH
-        due = self._pacer.due()
-        backlog_limit = max(MAX_STEPS_PER_BATCH, int(MAX_LAG / self._pacer.period))
-        if due > backlog_limit:
-            dropped = due - MAX_STEPS_PER_BATCH
-            self._pacer.mark_done(dropped)
-            self._slipped_steps += dropped
-            self.get_logger().warning(
-                f'cannot keep {self._sim_clock.rate_hz:g} Hz at real_time_factor '
-                f'{self._real_time_factor:g}: the simulation fell '
-                f'{dropped * self._pacer.period:.3f} s behind the wall clock',
-                throttle_duration_sec=5.0)
-            due = MAX_STEPS_PER_BATCH
-        return min(due, MAX_STEPS_PER_BATCH)
-
-    def _wait_time(self):
-        if self._paused:
-            return PAUSED_POLL_PERIOD
-        if self._real_time_factor == 0.0:
-            return 0.0
-        return self._pacer.next_deadline() - time.monotonic()
+    def _on_backlog_dropped(self, dropped_steps, backlog_s):
+        # Called by the stepper, on the stepping thread, with the lock held.
+        self.get_logger().warning(
+            f'cannot keep {self._sim_clock.rate_hz:g} Hz at real_time_factor '
+            f'{self._stepper.real_time_factor:g}: the simulation fell {backlog_s:.3f} s '
+            f'behind the wall clock', throttle_duration_sec=5.0)
 
     def _publish_timing(self):
         """Report on /diagnostics the step rate achieved over the last window."""
-        values = self._gate.values
-        now = time.monotonic()
         with self._lock:
-            steps, slipped, paused = self._steps_done, self._slipped_steps, self._paused
-            lateness, self._lateness = self._lateness, []
-        since, steps_before, slipped_before = self._timing_window
-        self._timing_window = (now, steps, slipped)
-        achieved = (steps - steps_before) / (now - since) if now > since else 0.0
-        target = values['rate'] * values['real_time_factor']
+            report = self._stepper.end_window()
         status = DiagnosticStatus(name=f'{self.get_name()}: timing',
                                   hardware_id=self.get_fully_qualified_name())
-        behind = target > 0.0 and not paused and (
-            slipped > slipped_before or achieved < BEHIND_RATIO * target)
-        if paused:
+        if report.paused:
             status.message = 'paused'
-        elif behind:
+        elif report.behind:
             status.level = DiagnosticStatus.WARN
-            status.message = (f'falling behind: {achieved:.1f} steps/s of {target:g} '
-                              f'({values["rate"]:g} Hz x real_time_factor '
-                              f'{values["real_time_factor"]:g})')
+            status.message = (f'falling behind: {report.achieved_rate:.1f} steps/s of '
+                              f'{report.target_rate:g} ({report.rate_hz:g} Hz x '
+                              f'real_time_factor {report.real_time_factor:g})')
         else:
-            status.message = f'{achieved:.1f} steps/s'
+            status.message = f'{report.achieved_rate:.1f} steps/s'
         status.values = [
-            KeyValue(key='rate', value=repr(float(values['rate']))),
-            KeyValue(key='real_time_factor', value=repr(float(values['real_time_factor']))),
-            KeyValue(key='achieved_rate', value=repr(achieved)),
+            KeyValue(key='rate', value=repr(report.rate_hz)),
+            KeyValue(key='real_time_factor', value=repr(report.real_time_factor)),
+            KeyValue(key='achieved_rate', value=repr(report.achieved_rate)),
             KeyValue(key='achieved_real_time_factor',
-                     value=repr(achieved / values['rate'])),
-            KeyValue(key='slipped_steps', value=str(slipped)),
+                     value=repr(report.achieved_real_time_factor)),
+            KeyValue(key='slipped_steps', value=str(report.slipped_steps)),
         ]
-        if lateness:
+        lateness = report.lateness_percentiles_us()
+        if lateness is not None:
             # How late each step was published against its deadline, over the window.
-            p50, p99 = np.percentile(lateness, [50, 99]) * 1e6
             status.values += [
-                KeyValue(key='lateness_p50_us', value=repr(float(p50))),
-                KeyValue(key='lateness_p99_us', value=repr(float(p99))),
-                KeyValue(key='lateness_max_us', value=repr(max(lateness) * 1e6)),
-            ]
+                KeyValue(key=f'lateness_{name}_us', value=repr(value))
+                for name, value in zip(('p50', 'p99', 'max'), lateness)]
         array = DiagnosticArray(status=[status])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_publisher.publish(array)
@@ -319,33 +290,26 @@ class Oscillator(Node):
             self._reset_pending = False
         else:
             self._integrator.step(self._topic_force)
-        if self._pending_impulse:
+        external_force = self._external_force
+        if external_force.pending_impulse:
             # An impulse is a velocity jump I/m at the step boundary.
-            self._integrator.apply_impulse(self._pending_impulse)
-            self._pending_impulse = 0.0
+            self._integrator.apply_impulse(external_force.take_impulse())
         stamp_ns = self._sim_clock.advance()
-        self._steps_done += 1
-        self._topic_force = self._held_force.value(time.monotonic())
+        self._topic_force = external_force.force_now()
         self._publish(stamp_ns)
 
     def _run(self):
+        stepper = self._stepper
         try:
             with self._lock:
-                self._restart_pacing()
+                stepper.restart()
                 self._publish(self._sim_clock.stamp_ns())
             while not self._stop_event.is_set():
                 with self._lock:
-                    due = self._due_steps()
-                    paced = self._real_time_factor > 0.0
-                    for ahead in range(1, due + 1):
-                        self._advance()
-                        if paced:
-                            self._lateness.append(
-                                time.monotonic() - self._pacer.deadline(ahead))
-                    self._pacer.mark_done(due)
-                    wait = self._wait_time()
-                    flat_out = self._real_time_factor == 0.0
-                if due > LATE_STEPS_WARNING and not flat_out:
+                    due = stepper.run_due()
+                    wait = stepper.wait_time()
+                    caught_up = due > LATE_STEPS_WARNING and stepper.paced
+                if caught_up:
                     self.get_logger().warning(
                         f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
                         throttle_duration_sec=5.0)
@@ -377,6 +341,19 @@ class Oscillator(Node):
 
 
 def main(args=None):
-    """Run the sdof_oscillator node until Ctrl-C."""
+    """
+    Run the sdof_oscillator node until Ctrl-C.
+
+    Parameters
+    ----------
+    args : list of str, optional
+        Command-line arguments for rclpy.init; sys.argv by default.
+
+    Returns
+    -------
+    int
+        The process exit status (see sdof_ros.nodes.runner.run_nodes).
+
+    """
     return run_nodes(lambda: [Oscillator()], args=args,
                      on_start=lambda nodes: nodes[0].start())

@@ -24,11 +24,6 @@ from rclpy.executors import ExternalShutdownException
 from sdof_ros.nodes.parameter_gate import ParameterStartupError
 
 
-# Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
-# thread must not wait that long behind an executor callback at its deadline.
-SWITCH_INTERVAL = 1e-4  # s
-
-
 def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     """
     Create nodes, spin them until Ctrl-C or shutdown, and tear down without a traceback.
@@ -40,9 +35,11 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     args : list of str, optional
         Command-line arguments for rclpy.init.
     executor : rclpy.executors.Executor, optional
-        Executor to spin; the SingleThreadedExecutor by default.
+        Executor to spin; the SingleThreadedExecutor by default. It is shut down on the way
+        out.
     on_start : callable, optional
-        Called with the nodes before spinning (to start their threads).
+        Called with the nodes before spinning (to start their threads). Nodes with a stop()
+        method are stopped on the way out, before they are destroyed.
 
     Returns
     -------
@@ -50,7 +47,6 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         The process exit status: 0, or 2 when a parameter given at start-up breaks its rule.
 
     """
-    sys.setswitchinterval(SWITCH_INTERVAL)
     if threading.current_thread() is threading.main_thread():
         # Installed before rclpy.init, so rclpy's own SIGINT handler chains to it.
         signal.signal(signal.SIGINT, _on_first_interrupt)
@@ -78,6 +74,9 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
             raise
     finally:
         _ignore_further_interrupts()
+        if executor is not None:
+            # Its guard conditions go now, not when it is collected after the context.
+            executor.shutdown()
         for node in reversed(nodes):
             stop = getattr(node, 'stop', None)
             if stop is not None:

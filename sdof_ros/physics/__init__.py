@@ -19,15 +19,28 @@ An :class:`SdofSystem` (m q'' + c q' + k q = f) comes from coefficients or from 
 reduced by energy matching (:func:`load_model`); :class:`ExactIntegrator` steps it exactly
 under an :class:`Excitation`; :func:`characterize` gives its regime, stability and modal
 quantities; :func:`exact_response` runs it offline.
+
+The names below are the public API; each module's ``__all__`` lists the rest of what it
+offers, such as the regime and stability names of :mod:`sdof_ros.physics.characteristics`.
+
+Examples
+--------
+>>> from sdof_ros.physics import characterize, SdofSystem
+>>> characterize(SdofSystem(mass=1.0, stiffness=100.0, damping=1.0)).regime
+'underdamped'
+
 """
 
 from sdof_ros.physics.characteristics import Characteristics
 from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.equivalent import Contribution
 from sdof_ros.physics.equivalent import EquivalentModel
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
 from sdof_ros.physics.equivalent import reduce_model
 from sdof_ros.physics.excitation import Excitation
+from sdof_ros.physics.excitation import EXCITATION_TYPES
+from sdof_ros.physics.excitation import WAVEFORMS
 from sdof_ros.physics.integrator import discretize
 from sdof_ros.physics.integrator import ExactIntegrator
 from sdof_ros.physics.offline import exact_response
@@ -35,7 +48,7 @@ from sdof_ros.physics.offline import RESPONSE_COLUMNS
 from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
-    'Characteristics', 'characterize', 'discretize', 'EquivalentModel', 'exact_response',
-    'ExactIntegrator', 'Excitation', 'load_model', 'ModelError', 'reduce_model',
-    'RESPONSE_COLUMNS', 'SdofSystem',
+    'Characteristics', 'characterize', 'Contribution', 'discretize', 'EquivalentModel',
+    'exact_response', 'ExactIntegrator', 'Excitation', 'EXCITATION_TYPES', 'load_model',
+    'ModelError', 'reduce_model', 'RESPONSE_COLUMNS', 'SdofSystem', 'WAVEFORMS',
 ]

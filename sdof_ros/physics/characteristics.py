@@ -12,11 +12,24 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Damping regime, stability and modal characteristics of an SDOF system."""
+"""
+Damping regime, stability and modal characteristics of an SDOF system.
+
+:func:`characterize` works them out from m, k and c; :meth:`Characteristics.fields` is their one
+serialisation, which describe --json and analyze --json (:meth:`Characteristics.as_dict`) and
+the /diagnostics key-values (:func:`key_values`) all print.
+"""
 
 from dataclasses import dataclass
 import math
 from typing import Optional, Tuple
+
+__all__ = [
+    'ASYMPTOTICALLY_STABLE', 'Characteristics', 'characterize', 'CRITICALLY_DAMPED',
+    'DEFAULT_CRITICAL_TOLERANCE', 'FIELDS', 'format_number', 'key_values', 'MARGINALLY_STABLE',
+    'MASS_DEPENDENT_FIELDS', 'NEGATIVE_STIFFNESS', 'NEGATIVELY_DAMPED', 'NO_RESTORING_FORCE',
+    'OVERDAMPED', 'UNDAMPED', 'UNDERDAMPED', 'UNSTABLE_DIVERGENCE', 'UNSTABLE_FLUTTER',
+]
 
 # Regimes, as published on sdof/regime and in /diagnostics.
 UNDAMPED = 'undamped'
@@ -34,6 +47,15 @@ UNSTABLE_FLUTTER = 'unstable_flutter'
 UNSTABLE_DIVERGENCE = 'unstable_divergence'
 
 DEFAULT_CRITICAL_TOLERANCE = 1e-9
+
+# The serialised characteristics, in the order describe --json, analyze --json and /diagnostics
+# list them.
+FIELDS = ('natural_frequency', 'natural_frequency_hz', 'period', 'damping_ratio',
+          'critical_damping', 'damped_frequency', 'log_decrement', 'quality_factor', 'regime',
+          'stability', 'poles')
+# Fields that need the mass itself, not only k/m and c/m: a motion identifies a system only per
+# unit mass, so what is identified from one leaves them out.
+MASS_DEPENDENT_FIELDS = ('critical_damping',)
 
 _REGIME_WORDS = {
     UNDAMPED: 'undamped: oscillates forever at the natural frequency',
@@ -54,6 +76,34 @@ class Characteristics:
     Quantities that do not exist for the system (the natural frequency of a system with no
     positive stiffness, the damped frequency of an overdamped one) are None, never NaN.
     Frequencies are in rad/s unless the name ends in _hz; times in s.
+
+    Parameters
+    ----------
+    mass, stiffness, damping : float
+        The coefficients m, k, c characterised, in the units of the coordinate.
+    regime : str
+        One of the regime constants of this module (UNDERDAMPED, ...).
+    stability : str
+        One of the stability constants of this module (ASYMPTOTICALLY_STABLE, ...).
+    poles : tuple of complex
+        The two roots of m s^2 + c s + k, in 1/s.
+    natural_frequency : float or None
+        omega_n = sqrt(k/m), rad/s; None unless k > 0.
+    natural_frequency_hz : float or None
+        omega_n / (2 pi), Hz.
+    period : float or None
+        The undamped period 2 pi / omega_n, s.
+    damping_ratio : float or None
+        zeta = c / (2 sqrt(k m)); None unless k > 0.
+    critical_damping : float or None
+        c_c = 2 sqrt(k m), in the units of the damping.
+    damped_frequency : float or None
+        omega_d = omega_n sqrt(1 - zeta^2), rad/s; None unless |zeta| < 1.
+    log_decrement : float or None
+        delta = 2 pi zeta omega_n / omega_d, the log of the ratio of successive peaks.
+    quality_factor : float or None
+        Q = 1 / (2 zeta); None unless zeta > 0.
+
     """
 
     mass: float
@@ -75,6 +125,44 @@ class Characteristics:
     def description(self):
         """Return the regime and stability in words, for people."""
         return f'{_REGIME_WORDS[self.regime]}; {self.stability.replace("_", " ")}'
+
+    def fields(self, per_unit_mass=False):
+        """
+        Return the serialised characteristics as ordered (name, value) pairs.
+
+        Parameters
+        ----------
+        per_unit_mass : bool
+            True for a system known only per unit mass (identified from its motion): the
+            MASS_DEPENDENT_FIELDS, which would be those of a unit mass, are left out.
+
+        Returns
+        -------
+        list of (str, object)
+            FIELDS in order; values are float or None, str for regime and stability, and a
+            tuple of complex for the poles.
+
+        """
+        left_out = MASS_DEPENDENT_FIELDS if per_unit_mass else ()
+        return [(name, getattr(self, name)) for name in FIELDS if name not in left_out]
+
+    def as_dict(self, per_unit_mass=False):
+        """
+        Return the serialised characteristics as a JSON-ready dict.
+
+        Parameters
+        ----------
+        per_unit_mass : bool
+            As for :meth:`fields`.
+
+        Returns
+        -------
+        dict
+            The :meth:`fields` in order, None for null, each pole as [real, imag] in 1/s.
+
+        """
+        return {name: [[pole.real, pole.imag] for pole in value] if name == 'poles' else value
+                for name, value in self.fields(per_unit_mass)}
 
 
 def _real_roots(mass, damping, stiffness):
@@ -168,8 +256,27 @@ def characterize(system, critical_tolerance=DEFAULT_CRITICAL_TOLERANCE):
 
 
 def format_number(value):
-    """Return a quantity as a plain numeric string, or 'undefined' when it does not exist."""
+    """
+    Return a quantity as a plain numeric string, or 'undefined' when it does not exist.
+
+    Parameters
+    ----------
+    value : float or None
+        The quantity.
+
+    Returns
+    -------
+    str
+        repr of the float (it reads back exactly), or 'undefined' for None.
+
+    """
     return 'undefined' if value is None else repr(float(value))
+
+
+def _key_value(name, value):
+    if name == 'poles':
+        return ' '.join(f'{p.real!r}{p.imag:+}j' for p in value)
+    return value if isinstance(value, str) else format_number(value)
 
 
 def key_values(characteristics):
@@ -178,24 +285,23 @@ def key_values(characteristics):
 
     Numbers are plain numeric strings, so that plotting tools can parse them; the poles also
     get one numeric key per real and imaginary part.
+
+    Parameters
+    ----------
+    characteristics : Characteristics
+        What characterize() said about the system.
+
+    Returns
+    -------
+    list of (str, str)
+        mass, stiffness and damping, then the :meth:`Characteristics.fields` in order (the
+        poles as 're+imj re+imj'), then pole_1_real, pole_1_imag, pole_2_real, pole_2_imag.
+
     """
     ch = characteristics
-    pairs = [
-        ('mass', format_number(ch.mass)),
-        ('stiffness', format_number(ch.stiffness)),
-        ('damping', format_number(ch.damping)),
-        ('natural_frequency', format_number(ch.natural_frequency)),
-        ('natural_frequency_hz', format_number(ch.natural_frequency_hz)),
-        ('period', format_number(ch.period)),
-        ('damping_ratio', format_number(ch.damping_ratio)),
-        ('critical_damping', format_number(ch.critical_damping)),
-        ('damped_frequency', format_number(ch.damped_frequency)),
-        ('log_decrement', format_number(ch.log_decrement)),
-        ('quality_factor', format_number(ch.quality_factor)),
-        ('regime', ch.regime),
-        ('stability', ch.stability),
-        ('poles', ' '.join(f'{p.real!r}{p.imag:+}j' for p in ch.poles)),
-    ]
+    pairs = [(name, format_number(getattr(ch, name)))
+             for name in ('mass', 'stiffness', 'damping')]
+    pairs += [(name, _key_value(name, value)) for name, value in ch.fields()]
     for index, pole in enumerate(ch.poles, start=1):
         pairs.append((f'pole_{index}_real', format_number(pole.real)))
         pairs.append((f'pole_{index}_imag', format_number(pole.imag)))

@@ -26,6 +26,12 @@ from typing import Optional, Tuple
 
 from sdof_ros.physics.system import SdofSystem
 
+__all__ = [
+    'Contribution', 'COORDINATES', 'DAMPING_TYPES', 'ELEMENT_TYPES', 'EquivalentModel',
+    'GROUP_TYPES', 'load_model', 'MASS_TYPES', 'ModelError', 'reduce_model', 'STANDARD_GRAVITY',
+    'STIFFNESS_TYPES', 'TOP_LEVEL_KEYS',
+]
+
 STANDARD_GRAVITY = 9.80665  # m/s^2
 COORDINATES = {
     'linear': {'mass': 'kg', 'stiffness': 'N/m', 'damping': 'N*s/m', 'q': 'm'},
@@ -35,12 +41,37 @@ TOP_LEVEL_KEYS = {'name', 'coordinate', 'elements', 'damping_ratio', 'g'}
 
 
 class ModelError(ValueError):
-    """A model description that cannot be reduced; the message says where and why."""
+    """
+    A model description that cannot be reduced; the message says where and why.
+
+    The message starts with the file (or the source given to reduce_model), then the element's
+    index where one is to blame, such as ``lever.yaml: element 3 (spring): missing 'value'``.
+    """
 
 
 @dataclass(frozen=True)
 class Contribution:
-    """What one element adds to m_eq, k_eq and c_eq, and how."""
+    """
+    What one element adds to m_eq, k_eq and c_eq, and how.
+
+    Parameters
+    ----------
+    index : str
+        The element's 0-based position in the model, such as '3'.
+    element_type : str
+        Its type, such as 'spring'; 'spring mass' for a spring's own (Rayleigh) mass.
+    value : float
+        Its own coefficient, in `unit`, before the ratio.
+    unit : str
+        The unit of value, such as 'N/m'.
+    ratio : float
+        How far its coordinate moves per unit of q.
+    formula : str
+        How value and the contribution were obtained, for people.
+    mass, stiffness, damping : float
+        What it adds to m_eq, k_eq and c_eq, in the units of the model's coordinate.
+
+    """
 
     index: str
     element_type: str
@@ -55,7 +86,24 @@ class Contribution:
 
 @dataclass(frozen=True)
 class EquivalentModel:
-    """The reduced model: its elements' contributions and the equivalent coefficients."""
+    """
+    The reduced model: its elements' contributions and the equivalent coefficients.
+
+    Parameters
+    ----------
+    name : str
+        The model's name ('' if it has none).
+    coordinate : str
+        'linear' (q in m) or 'angular' (q in rad); a key of COORDINATES.
+    contributions : tuple of Contribution
+        One row per element (two for an element with its own distributed mass).
+    mass, stiffness, damping : float
+        m_eq, k_eq and c_eq, in the units of the coordinate (see units).
+    damping_ratio : float or None
+        The model's damping_ratio when it gave one instead of dampers; damping is then
+        2 zeta sqrt(k_eq m_eq).
+
+    """
 
     name: str
     coordinate: str
@@ -67,11 +115,19 @@ class EquivalentModel:
 
     @property
     def units(self):
-        """Return the units of mass, stiffness, damping and q for the coordinate."""
+        """Return the units of the coordinate: a dict with keys mass, stiffness, damping and q."""
         return COORDINATES[self.coordinate]
 
     def system(self):
-        """Return the equivalent SdofSystem."""
+        """
+        Return the equivalent system.
+
+        Returns
+        -------
+        SdofSystem
+            m_eq q'' + c_eq q' + k_eq q = f.
+
+        """
         return SdofSystem(self.mass, self.stiffness, self.damping)
 
 
@@ -283,11 +339,21 @@ def reduce_model(document, source='<model>'):
     Returns
     -------
     EquivalentModel
+        The contributions and the equivalent coefficients.
 
     Raises
     ------
     ModelError
         With the source, the element's index (0-based) and the reason.
+
+    Examples
+    --------
+    >>> model = reduce_model({'elements': [
+    ...     {'type': 'mass', 'value': 2.0},
+    ...     {'type': 'spring', 'value': 300.0},
+    ...     {'type': 'spring', 'value': 100.0, 'ratio': 0.5}]})
+    >>> model.mass, model.stiffness, model.units['stiffness']
+    (2.0, 325.0, 'N/m')
 
     """
     try:
@@ -346,7 +412,26 @@ def _reduce(document):
 
 
 def load_model(path):
-    """Read and reduce a model file; raise ModelError naming the file on any problem."""
+    """
+    Read a model file (YAML) and reduce it to its equivalent SDOF model.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file, as it is (resolve_model_path finds the installed examples).
+
+    Returns
+    -------
+    EquivalentModel
+        The contributions and the equivalent coefficients.
+
+    Raises
+    ------
+    ModelError
+        Naming the file, when it cannot be read, is not valid YAML (with the line) or does
+        not reduce (see reduce_model).
+
+    """
     import yaml
     try:
         with open(path, encoding='utf-8') as stream:

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import math
 from typing import Tuple
 
+__all__ = ['EXCITATION_TYPES', 'Excitation', 'NO_EXCITATION', 'WAVEFORMS']
+
 EXCITATION_TYPES = ('none', 'constant', 'harmonic', 'periodic', 'impulse')
 WAVEFORMS = ('square', 'triangle', 'sawtooth')
 
@@ -37,10 +39,57 @@ class Excitation:
     """
     A built-in excitation; forces in N (N*m for an angular coordinate), times in s.
 
-    kind: 'none', 'constant' (amplitude + offset), 'harmonic' (offset + amplitude sin theta),
-    'periodic' (offset + the waveform of the given amplitude with `harmonics` Fourier terms,
-    or the explicit fourier_cosine / fourier_sine coefficients a_1.., b_1.. in N when any is
-    non-zero), 'impulse' (offset, plus `impulse` N*s at start_time, every `period` s if > 0).
+    Before start_time the force is zero; from start_time on, with
+    theta = 2 pi frequency (t - start_time) + phase, it is, by kind:
+
+    - 'none': zero.
+    - 'constant': amplitude + offset.
+    - 'harmonic': offset + amplitude sin(theta).
+    - 'periodic': offset + the waveform of the given amplitude, with `harmonics` Fourier
+      terms, or the explicit fourier_cosine / fourier_sine coefficients a_1.., b_1.. (N)
+      when any is non-zero.
+    - 'impulse': offset, plus `impulse` N*s at start_time, every `period` s if > 0.
+
+    Parameters
+    ----------
+    kind : str
+        One of EXCITATION_TYPES.
+    amplitude : float
+        N (N*m); the peak of a harmonic or periodic waveform.
+    frequency : float
+        Fundamental in Hz; > 0 for 'harmonic' and 'periodic'.
+    phase : float
+        rad, added to theta.
+    offset : float
+        Constant force in N (N*m) added from start_time on.
+    start_time : float
+        s; the excitation is zero before it.
+    waveform : str
+        One of WAVEFORMS, for 'periodic'.
+    harmonics : int
+        How many non-zero Fourier terms of the waveform to keep.
+    fourier_cosine, fourier_sine : tuple of float
+        Explicit a_n and b_n in N (N*m), n = 1, 2, ...; they replace the waveform when any
+        is non-zero.
+    impulse : float
+        N*s (N*m*s) per kick, for 'impulse'.
+    period : float
+        s between kicks; 0 kicks once, at start_time.
+
+    Raises
+    ------
+    ValueError
+        If kind or waveform is unknown, or a 'harmonic' or 'periodic' excitation has no
+        positive frequency.
+
+    Examples
+    --------
+    >>> square = Excitation('periodic', amplitude=1.0, frequency=2.0, harmonics=2)
+    >>> [(n, round(b, 4)) for n, _, b in square.fourier_terms()]
+    [(1, 1.2732), (3, 0.4244)]
+    >>> round(square.force(0.125), 4)
+    0.8488
+
     """
 
     kind: str = 'none'
@@ -69,7 +118,7 @@ class Excitation:
 
     @property
     def constant(self):
-        """Return the constant part of the force after start_time."""
+        """Return the constant part of the force from start_time on, in N (N*m)."""
         if self.kind == 'none':
             return 0.0
         if self.kind == 'constant':
@@ -78,11 +127,21 @@ class Excitation:
 
     @property
     def angular_frequency(self):
-        """Return the fundamental in rad/s."""
+        """Return the fundamental, 2 pi frequency, in rad/s."""
         return 2.0 * math.pi * self.frequency
 
     def fourier_terms(self):
-        """Return [(n, a_n, b_n)]: the cosine and sine coefficients (N) of each harmonic n."""
+        """
+        Return the Fourier series of the continuous part of the force.
+
+        Returns
+        -------
+        list of (int, float, float)
+            (n, a_n, b_n) per harmonic n with a non-zero coefficient: the cosine and sine
+            coefficients in N (N*m) of cos(n theta) and sin(n theta). Empty for the kinds
+            without a series.
+
+        """
         if self.kind == 'harmonic':
             return [(1, 0.0, self.amplitude)]
         if self.kind != 'periodic':
@@ -95,7 +154,20 @@ class Excitation:
         return _waveform_terms(self.waveform, self.amplitude, self.harmonics)
 
     def force(self, t):
-        """Return the continuous force at time t (impulses excluded), by its closed form."""
+        """
+        Return the continuous force at a time, by its closed form (impulses excluded).
+
+        Parameters
+        ----------
+        t : float
+            Time in s, on the excitation's clock.
+
+        Returns
+        -------
+        float
+            The force in N (N*m); zero before start_time.
+
+        """
         if self.kind == 'none' or t < self.start_time:
             return 0.0
         theta = self.angular_frequency * (t - self.start_time) + self.phase
@@ -103,7 +175,20 @@ class Excitation:
                                    for n, a, b in self.fourier_terms())
 
     def next_event_after(self, t):
-        """Return the first instant after t where the excitation switches on or kicks."""
+        """
+        Return the first instant after a time where the excitation switches on or kicks.
+
+        Parameters
+        ----------
+        t : float
+            Time in s.
+
+        Returns
+        -------
+        float
+            The instant in s, strictly after t; inf if nothing happens any more.
+
+        """
         if self.kind == 'none':
             return math.inf
         if t < self.start_time:
@@ -118,7 +203,20 @@ class Excitation:
         return instant
 
     def impulse_times(self, after, up_to):
-        """Return the impulse instants t with after < t <= up_to."""
+        """
+        Return the impulse instants in a half-open interval of time.
+
+        Parameters
+        ----------
+        after, up_to : float
+            The interval (after, up_to], in s.
+
+        Returns
+        -------
+        list of float
+            The instants t in s with after < t <= up_to, in increasing order.
+
+        """
         if self.kind != 'impulse' or self.impulse == 0.0 or up_to < self.start_time:
             return []
         if self.period <= 0.0:

@@ -21,6 +21,8 @@ from scipy.linalg import expm
 
 from sdof_ros.physics.excitation import NO_EXCITATION
 
+__all__ = ['discretize', 'ExactIntegrator']
+
 
 def discretize(system, dt):
     """
@@ -44,6 +46,18 @@ def discretize(system, dt):
         State transition matrix expm(A dt).
     gamma : ndarray, shape (2,)
         Response of the state to a unit force held over the step.
+
+    Raises
+    ------
+    ValueError
+        If dt is not > 0.
+
+    Examples
+    --------
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> phi, gamma = discretize(SdofSystem(1.0, 0.0, 0.0), dt=0.5)
+    >>> phi.tolist(), gamma.tolist()
+    ([[1.0, 0.5], [0.0, 1.0]], [0.125, 0.5])
 
     """
     if not dt > 0.0:
@@ -87,6 +101,48 @@ class ExactIntegrator:
     With track_energy, the energy dissipated by the damper and the work done by the external
     forces are integrated exactly too: over a step both are quadratic forms of the state and the
     held force, whose matrices come from one more matrix exponential (Van Loan).
+
+    Parameters
+    ----------
+    system : SdofSystem
+        The system to integrate.
+    dt : float
+        The step in s, > 0.
+    position : float
+        Initial q, in m (rad).
+    velocity : float
+        Initial dq/dt, in m/s (rad/s).
+    excitation : Excitation
+        The built-in excitation (default: none).
+    track_energy : bool
+        Also integrate dissipated_energy and input_work.
+
+    Attributes
+    ----------
+    dissipated_energy : float
+        Energy dissipated by the damper since the last reset, in J; kept at 0 without
+        track_energy.
+    input_work : float
+        Work done by the excitation, the held forces and the impulses since the last reset, in
+        J; without track_energy only the impulses' work is counted.
+
+    Raises
+    ------
+    ValueError
+        If dt is not > 0.
+
+    Examples
+    --------
+    Undamped, released from q = 0.1 m: the exact step lands on 0.1 cos(omega_n t).
+
+    >>> import math
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> integrator = ExactIntegrator(SdofSystem(1.0, 100.0, 0.0), dt=0.01, position=0.1)
+    >>> for _ in range(50):
+    ...     q, v = integrator.step()
+    >>> abs(q - 0.1 * math.cos(10.0 * integrator.time)) < 1e-12
+    True
+
     """
 
     def __init__(self, system, dt, position=0.0, velocity=0.0, excitation=NO_EXCITATION,
@@ -137,7 +193,22 @@ class ExactIntegrator:
         return self._v
 
     def set_system(self, system, dt=None):
-        """Change the system or the step; position, velocity and time are kept."""
+        """
+        Change the system or the step; position, velocity and time are kept.
+
+        Parameters
+        ----------
+        system : SdofSystem
+            The new system.
+        dt : float or None
+            The new step in s, > 0; None keeps the current one.
+
+        Raises
+        ------
+        ValueError
+            If dt is not > 0.
+
+        """
         if dt is not None and dt != self._dt:
             if not dt > 0.0:
                 raise ValueError(f'dt must be > 0 s, got {dt!r}')
@@ -148,12 +219,33 @@ class ExactIntegrator:
         self._build()
 
     def set_excitation(self, excitation):
-        """Change the excitation; position, velocity and time are kept."""
+        """
+        Change the excitation; position, velocity and time are kept.
+
+        Parameters
+        ----------
+        excitation : Excitation
+            The new built-in excitation, on the current clock: one already past its
+            start_time takes effect at once, at the phase it has now.
+
+        """
         self._excitation = excitation
         self._build()
 
     def reset(self, position, velocity):
-        """Set the state and put the excitation time back to zero."""
+        """
+        Set the state and put the excitation time back to zero.
+
+        The energy counters restart at zero; an impulse due at t = 0 is applied at once.
+
+        Parameters
+        ----------
+        position : float
+            q, in m (rad).
+        velocity : float
+            dq/dt, in m/s (rad/s).
+
+        """
         self._time_origin, self._steps = 0.0, 0
         self.dissipated_energy = self.input_work = 0.0
         self._q, self._v = float(position), float(velocity)
@@ -164,14 +256,30 @@ class ExactIntegrator:
         self._next_event = self._excitation.next_event_after(0.0)
 
     def apply_impulse(self, impulse):
-        """Jump the velocity by impulse / mass: an impulse (N*s or N*m*s) applied now."""
+        """
+        Jump the velocity by impulse / mass: an impulse applied now.
+
+        Parameters
+        ----------
+        impulse : float
+            N*s (N*m*s); its work goes into input_work.
+
+        """
         before = self._v
         self._v += impulse / self._system.mass
         # Work of an impulse: impulse times the mean of the velocities before and after.
         self.input_work += impulse * 0.5 * (before + self._v)
 
     def excitation_force(self):
-        """Return the built-in excitation's force (N or N*m) in effect now."""
+        """
+        Return the built-in excitation's force in effect now.
+
+        Returns
+        -------
+        float
+            N (N*m), impulses excluded; zero before the excitation's start_time.
+
+        """
         if not self._started:
             return 0.0
         if self._w.size:
@@ -179,7 +287,22 @@ class ExactIntegrator:
         return self._excitation.constant
 
     def step(self, force=0.0):
-        """Advance one step with the external force (N or N*m) held; return (q, dq/dt)."""
+        """
+        Advance one step with an external force held over it.
+
+        Parameters
+        ----------
+        force : float
+            N (N*m), added to the built-in excitation for this step.
+
+        Returns
+        -------
+        q : float
+            Position at the end of the step, in m (rad).
+        v : float
+            Velocity at the end of the step, in m/s (rad/s).
+
+        """
         end = self._time_origin + (self._steps + 1) * self._dt
         if end < self._next_event:
             self._full_step(force)

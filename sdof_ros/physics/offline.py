@@ -18,6 +18,8 @@ import numpy as np
 
 from sdof_ros.physics.integrator import ExactIntegrator
 
+__all__ = ['exact_response', 'RESPONSE_COLUMNS']
+
 RESPONSE_COLUMNS = ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated', 'input_work')
 
 
@@ -25,10 +27,48 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
     """
     Return the response at t_k = k dt, k = 0..steps, one row per instant.
 
-    Columns (RESPONSE_COLUMNS): time (s), position, velocity, acceleration, the excitation
-    force at t_k, kinetic and potential energy, energy dissipated by the damper and work done
-    by the force since t = 0 (J). Kinetic + potential + dissipated - input_work stays equal to
-    the initial energy.
+    The steps are the oscillator node's: ExactIntegrator under the built-in excitation, with no
+    external force.
+
+    Parameters
+    ----------
+    system : SdofSystem
+        The system to simulate.
+    dt : float
+        The step in s, > 0.
+    steps : int
+        How many steps; the result has steps + 1 rows.
+    position : float
+        q at t = 0, in m (rad).
+    velocity : float
+        dq/dt at t = 0, in m/s (rad/s).
+    excitation : Excitation or None
+        The built-in excitation; None for none.
+
+    Returns
+    -------
+    ndarray, shape (steps + 1, len(RESPONSE_COLUMNS))
+        Columns (RESPONSE_COLUMNS): time (s), position (m or rad), velocity (m/s or rad/s),
+        acceleration (m/s^2 or rad/s^2), the excitation force at t_k (N or N*m), kinetic and
+        potential energy, energy dissipated by the damper and work done by the force since
+        t = 0 (J). Kinetic + potential + dissipated - input_work stays equal to the initial
+        energy.
+
+    Raises
+    ------
+    ValueError
+        If dt is not > 0.
+
+    Examples
+    --------
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> rows = exact_response(SdofSystem(1.0, 100.0, 2.0), dt=0.01, steps=300, position=0.1)
+    >>> rows.shape
+    (301, 9)
+    >>> energy = rows[:, 5] + rows[:, 6] + rows[:, 7] - rows[:, 8]
+    >>> bool(abs(energy - 0.5).max() < 1e-12)
+    True
+
     """
     kwargs = {} if excitation is None else {'excitation': excitation}
     integrator = ExactIntegrator(system, dt, position, velocity, track_energy=True, **kwargs)

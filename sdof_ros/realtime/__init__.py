@@ -15,8 +15,12 @@
 """
 Real-time stepping without rclpy.
 
-The simulation clock, the paced stepping loop with its backlog policy and timing statistics,
-and the held external force.
+- :mod:`sdof_ros.realtime.clock`: the simulation clock (uniform stamps) and the Pacer
+  (drift-free deadlines).
+- :mod:`sdof_ros.realtime.stepper`: the paced stepping loop with its backlog policy and its
+  timing statistics (TimingReport).
+- :mod:`sdof_ros.realtime.force_hold`: message screening, the held external force and the
+  pending impulses.
 
 Every piece takes its clock as an argument, so falling behind is a deterministic unit test.
 """

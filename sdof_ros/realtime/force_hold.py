@@ -15,10 +15,26 @@
 """External force from other nodes: zero-order hold with a timeout, and message screening."""
 
 import math
+import time
 
 
 def force_rejection(value, limit):
-    """Return why a force or impulse message must be dropped, or None to accept it."""
+    """
+    Return why a force or impulse message must be dropped, or None to accept it.
+
+    Parameters
+    ----------
+    value : float
+        The force (N or N*m) or impulse (N*s or N*m*s) received.
+    limit : float
+        The largest magnitude accepted, force_limit.
+
+    Returns
+    -------
+    str or None
+        The reason, for a log line, or None when the value is finite and within the limit.
+
+    """
     if not math.isfinite(value):
         return f'not finite ({value!r})'
     if abs(value) > limit:
@@ -32,6 +48,12 @@ class HeldForce:
 
     The timeout returns the force to zero when its publisher stops, so a controller that dies
     does not leave its last command on the plant. A timeout of 0 holds for ever.
+
+    Parameters
+    ----------
+    timeout : float
+        Seconds a force is held after it is received; 0 holds it for ever.
+
     """
 
     def __init__(self, timeout):
@@ -40,14 +62,133 @@ class HeldForce:
         self._received = None
 
     def receive(self, value, now):
-        """Hold a new force (N or N*m) received at monotonic time now (s)."""
+        """
+        Hold a new force.
+
+        Parameters
+        ----------
+        value : float
+            The force, N or N*m.
+        now : float
+            The monotonic time it was received, s.
+
+        """
         self._value = float(value)
         self._received = now
 
     def value(self, now):
-        """Return the force in effect at monotonic time now."""
+        """
+        Return the force in effect at a time.
+
+        Parameters
+        ----------
+        now : float
+            Monotonic time, s.
+
+        Returns
+        -------
+        float
+            The last force received, or 0.0 when none was or it timed out.
+
+        """
         if self._received is None:
             return 0.0
         if self.timeout > 0.0 and now - self._received > self.timeout:
+            return 0.0
+        return self._value
+
+
+class ExternalForce(HeldForce):
+    """
+    What other nodes push on the plant: the held force and the impulses not yet applied.
+
+    Every message is screened first (force_rejection); one that is dropped changes nothing.
+    Not thread-safe: a caller sharing it between threads holds its own lock around each call.
+
+    Parameters
+    ----------
+    force_limit : float
+        The largest force or impulse magnitude accepted.
+    timeout : float
+        Seconds a force is held after it is received; 0 holds it for ever.
+    now : callable, optional
+        The monotonic clock, in seconds; time.monotonic by default.
+
+    """
+
+    def __init__(self, force_limit, timeout, now=time.monotonic):
+        super().__init__(timeout)
+        self.force_limit = force_limit
+        self.pending_impulse = 0.0  # N*s or N*m*s received since the last step boundary
+        self._now = now
+
+    def receive_force(self, value):
+        """
+        Hold a force received now, unless it is screened out.
+
+        Parameters
+        ----------
+        value : float
+            The force, N or N*m.
+
+        Returns
+        -------
+        str or None
+            Why the message was dropped, or None when the force is held.
+
+        """
+        reason = force_rejection(value, self.force_limit)
+        if reason is None:
+            self.receive(value, self._now())
+        return reason
+
+    def receive_impulse(self, value):
+        """
+        Add an impulse to those pending, unless it is screened out.
+
+        Parameters
+        ----------
+        value : float
+            The impulse, N*s or N*m*s.
+
+        Returns
+        -------
+        str or None
+            Why the message was dropped, or None when the impulse is pending.
+
+        """
+        reason = force_rejection(value, self.force_limit)
+        if reason is None:
+            self.pending_impulse += value
+        return reason
+
+    def take_impulse(self):
+        """
+        Return the impulses pending, and clear them.
+
+        Returns
+        -------
+        float
+            Their sum, N*s or N*m*s.
+
+        """
+        impulse, self.pending_impulse = self.pending_impulse, 0.0
+        return impulse
+
+    def force_now(self):
+        """
+        Return the force in effect now.
+
+        Returns
+        -------
+        float
+            The held force, or 0.0 when none was received or it timed out.
+
+        """
+        # value(self._now()) inlined: this runs once per step, and a plant with no force
+        # sent to it does not read the clock at all.
+        if self._received is None:
+            return 0.0
+        if self.timeout > 0.0 and self._now() - self._received > self.timeout:
             return 0.0
         return self._value

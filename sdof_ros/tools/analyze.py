@@ -21,7 +21,6 @@ The analyze executable: natural frequency, damping and regime back out of a reco
 
 import argparse
 import csv
-import json
 import sys
 
 from sdof_ros.analysis.bag import read_recording
@@ -90,67 +89,81 @@ def _number(value, unit='', spread=None):
     return text + (f' {unit}' if unit else '')
 
 
-def _estimate_cell(method, key, unit):
-    if 'error' in method:
+def _estimate_cell(method, name, unit):
+    if method is None:
         return '-'
-    return _number(method[key], unit, method['spread'].get(key))
+    return _number(getattr(method, name), unit, getattr(method.spread, name, None))
 
 
 def table(report):
-    """Return the human-readable summary of a report."""
-    arx = report['methods']['arx']
-    decrement = report['methods']['log_decrement']
-    diagnostics = report['diagnostics']
-    model = diagnostics.get('model', {})
+    """
+    Return the human-readable summary of a report.
+
+    Parameters
+    ----------
+    report : AnalysisReport
+        What analyze() found.
+
+    Returns
+    -------
+    str
+        The lines of the table, without a final newline.
+
+    """
+    ch = report.characteristics
+    arx = report.methods.arx
+    decrement = report.methods.log_decrement
+    diagnostics = report.diagnostics
+    model = diagnostics.model
     lines = [
-        f'{report["bag"]}  {report["topic"]}  joint {report["joint"]}: '
-        f'{report["samples"]} samples, dt {report["sample_time"]:.6g} s, '
-        f'{report["duration"]:.6g} s' + (f', {report["gaps"]} gaps' if report['gaps'] else ''),
+        f'{report.bag}  {report.topic}  joint {report.joint}: '
+        f'{report.samples} samples, dt {report.sample_time:.6g} s, '
+        f'{report.duration:.6g} s' + (f', {report.gaps} gaps' if report.gaps else ''),
         '',
     ]
     rows = [('', 'ARX fit', 'log decrement', 'recorded model')]
-    for key, label, unit in (('natural_frequency', 'natural frequency', 'rad/s'),
-                             ('damping_ratio', 'damping ratio', ''),
-                             ('damped_frequency', 'damped frequency', 'rad/s'),
-                             ('log_decrement', 'log decrement', '')):
-        rows.append((label, _estimate_cell(arx, key, unit), _estimate_cell(decrement, key, unit),
-                     _number(model.get(key), unit) if diagnostics['found'] else '-'))
-    rows.append(('regime', report['regime'], '', model.get('regime', '-')))
+    for name, label, unit in (('natural_frequency', 'natural frequency', 'rad/s'),
+                              ('damping_ratio', 'damping ratio', ''),
+                              ('damped_frequency', 'damped frequency', 'rad/s'),
+                              ('log_decrement', 'log decrement', '')):
+        rows.append((label, _estimate_cell(arx, name, unit),
+                     _estimate_cell(decrement, name, unit),
+                     _number(getattr(model, name), unit) if diagnostics.found else '-'))
+    rows.append(('regime', ch.regime, '', model.regime if diagnostics.found else '-'))
     widths = [max(len(row[i]) for row in rows) for i in range(4)]
     lines += ['  '.join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip()
               for row in rows]
     lines.append('')
-    if 'error' in decrement:
-        lines.append(f'log decrement: not available: {decrement["error"]}')
-    spread = report['method_spread']
-    if spread['natural_frequency'] is not None:
+    if decrement is None:
+        lines.append(f'log decrement: not available: {report.methods.log_decrement_error}')
+    spread = report.method_spread
+    if spread.natural_frequency is not None:
         lines.append(f'between the methods: natural frequency differs by '
-                     f'{spread["natural_frequency"]:.3g} rad/s, damping ratio by '
-                     f'{spread["damping_ratio"]:.3g}')
-    lines.append(f'stability: {report["stability"].replace("_", " ")}; poles '
-                 + ', '.join(f'{re:.6g}{im:+.6g}j' for re, im in report['poles']) + ' 1/s')
-    if report['equivalent_mass'] is not None:
-        lines.append(f'from the force: m = {report["equivalent_mass"]:.6g}, '
-                     f'k = {report["equivalent_stiffness"]:.6g}, '
-                     f'c = {report["equivalent_damping"]:.6g} (SI)')
-    energy = report['energy']
-    text = (f'energy: {energy["initial"]:.6g} -> {energy["final"]:.6g} {energy["unit"]}')
-    if energy['decay_rate'] is not None:
-        text += f', decay rate {energy["decay_rate"]:.6g} 1/s'
-    if energy['loss_per_cycle'] is not None:
-        text += f', {100.0 * energy["loss_per_cycle"]:.3g} % lost per cycle'
+                     f'{spread.natural_frequency:.3g} rad/s, damping ratio by '
+                     f'{spread.damping_ratio:.3g}')
+    lines.append(f'stability: {ch.stability.replace("_", " ")}; poles '
+                 + ', '.join(f'{p.real:.6g}{p.imag:+.6g}j' for p in ch.poles) + ' 1/s')
+    if report.equivalent_mass is not None:
+        lines.append(f'from the force: m = {report.equivalent_mass:.6g}, '
+                     f'k = {report.equivalent_stiffness:.6g}, '
+                     f'c = {report.equivalent_damping:.6g} (SI)')
+    energy = report.energy
+    text = f'energy: {energy.initial:.6g} -> {energy.final:.6g} {energy.unit}'
+    if energy.decay_rate is not None:
+        text += f', decay rate {energy.decay_rate:.6g} 1/s'
+    if energy.loss_per_cycle is not None:
+        text += f', {100.0 * energy.loss_per_cycle:.3g} % lost per cycle'
     lines.append(text)
-    if not diagnostics['found']:
+    if not diagnostics.found:
         lines.append('recorded model: no sdof diagnostics in the bag')
-    elif diagnostics['mismatch']:
-        lines.append(f'MISMATCH with {diagnostics["name"]}: '
-                     + ', '.join(diagnostics['mismatches'])
-                     + f' differ by more than {diagnostics["tolerance"]:g} (relative)')
+    elif diagnostics.mismatch:
+        lines.append(f'MISMATCH with {diagnostics.name}: ' + ', '.join(diagnostics.mismatches)
+                     + f' differ by more than {diagnostics.tolerance:g} (relative)')
     else:
-        lines.append(f'recorded model {diagnostics["name"]}: agrees within '
-                     f'{diagnostics["tolerance"]:g} (relative)')
-    if diagnostics.get('model_changes'):
-        lines.append(f'note: the model changed {diagnostics["model_changes"]} times during '
+        lines.append(f'recorded model {diagnostics.name}: agrees within '
+                     f'{diagnostics.tolerance:g} (relative)')
+    if diagnostics.model_changes:
+        lines.append(f'note: the model changed {diagnostics.model_changes} times during '
                      'the recording; compared with the last')
     return '\n'.join(lines)
 
@@ -191,9 +204,9 @@ def main(argv=None):
         print(f'error: cannot write {error.filename}: {error.strerror}', file=sys.stderr)
         return EXIT_ERROR
     if options.json:
-        print(json.dumps(analysis.report, indent=2))
+        print(analysis.report.to_json())
     elif options.csv != '-':
         print(table(analysis.report))
-    if options.fail_on_mismatch and analysis.report['diagnostics'].get('mismatch'):
+    if options.fail_on_mismatch and analysis.report.diagnostics.mismatch:
         return EXIT_MISMATCH
     return 0

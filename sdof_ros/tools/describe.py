@@ -29,8 +29,23 @@ from sdof_ros.physics.equivalent import ModelError
 
 
 def summary(model, characteristics):
-    """Return the describe --json object of a reduced model: plain numbers, None for null."""
-    ch = characteristics
+    """
+    Return the describe --json object of a reduced model: plain numbers, None for null.
+
+    Parameters
+    ----------
+    model : EquivalentModel
+        The reduced model.
+    characteristics : Characteristics
+        characterize() of the model's system.
+
+    Returns
+    -------
+    dict
+        name, coordinate, units, the equivalent coefficients, the characteristics as
+        :meth:`Characteristics.as_dict` gives them, and the elements' contributions.
+
+    """
     return {
         'name': model.name,
         'coordinate': model.coordinate,
@@ -38,17 +53,7 @@ def summary(model, characteristics):
         'equivalent_mass': model.mass,
         'equivalent_stiffness': model.stiffness,
         'equivalent_damping': model.damping,
-        'natural_frequency': ch.natural_frequency,
-        'natural_frequency_hz': ch.natural_frequency_hz,
-        'period': ch.period,
-        'damping_ratio': ch.damping_ratio,
-        'critical_damping': ch.critical_damping,
-        'damped_frequency': ch.damped_frequency,
-        'log_decrement': ch.log_decrement,
-        'quality_factor': ch.quality_factor,
-        'regime': ch.regime,
-        'stability': ch.stability,
-        'poles': [[pole.real, pole.imag] for pole in ch.poles],
+        **characteristics.as_dict(),
         'elements': [
             {'index': c.index, 'type': c.element_type, 'value': c.value, 'unit': c.unit,
              'ratio': c.ratio, 'formula': c.formula, 'mass': c.mass,

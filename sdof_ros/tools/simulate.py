@@ -19,75 +19,122 @@ The simulate executable: run a model offline and write CSV or a rosbag2 (mcap).
     ros2 run sdof_ros simulate --mass 1 --stiffness 100 --excitation harmonic --amplitude 2
         --frequency 1.5 --duration 20 --output response.csv
 
-A bag is written as a rosbag2 directory with mcap storage.
+Every oscillator parameter that means something offline is an option, with the node's default
+and rule (they come from the same table); a model file wins over --mass, --stiffness and
+--damping, as the node's model_file does. A bag is written as a rosbag2 directory with mcap
+storage.
 """
 
 import argparse
 import csv
+import math
 from pathlib import Path
 import sys
 import time
 
 from sdof_ros.interface.model_files import resolve_model_path
-from sdof_ros.interface.parameters import MAX_RATE_HZ
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import STATE_TOPIC
+from sdof_ros.interface.parameter_spec import validate
+from sdof_ros.interface.parameters import check_oscillator
+from sdof_ros.interface.parameters import command_line_options
+from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import OFFLINE_PARAMETERS
+from sdof_ros.interface.parameters import system_from
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
-from sdof_ros.physics.excitation import Excitation
-from sdof_ros.physics.excitation import EXCITATION_TYPES
-from sdof_ros.physics.excitation import WAVEFORMS
 from sdof_ros.physics.offline import exact_response
 from sdof_ros.physics.offline import RESPONSE_COLUMNS
-from sdof_ros.physics.system import SdofSystem
 from sdof_ros.realtime.clock import SimulationClock
 
+_METAVARS = {float: 'X', int: 'N', str: 'TEXT', bool: 'BOOL', list: 'X1,X2,...'}
 
-def _numbers(text):
-    return tuple(float(part) for part in text.split(',') if part.strip())
+
+def _add_parameter_option(p, spec):
+    # Values are read as text and checked after parsing, so that a bad one is reported with
+    # the node's message and exit status 1 rather than argparse's usage text and 2.
+    help_text = (f'{spec.description}; {spec.describe_rule()}; parameter {spec.name}, '
+                 f'default {spec.as_text(spec.default) or "empty"}')
+    p.add_argument(*command_line_options(spec), dest=spec.name, type=spec.from_text,
+                   default=spec.default, metavar=_METAVARS[spec.kind],
+                   help=help_text.replace('%', '%%'))
 
 
 def parser():
-    """Return the argument parser of simulate."""
+    """
+    Return the argument parser of simulate.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        An option per offline parameter (dest: the parameter name, default: its default),
+        plus the model file, --duration, --topic and --output.
+
+    """
     p = argparse.ArgumentParser(prog='simulate', description=(
         'Simulate the SDOF oscillator offline, exactly, and write CSV or a rosbag2 (mcap) of '
         'the sdof/state JointState messages the node would publish.'))
-    p.add_argument('model', nargs='?', help='model file, or the name of an installed example')
-    p.add_argument('--mass', type=float, help='kg (kg*m^2); instead of a model file')
-    p.add_argument('--stiffness', type=float, help='N/m (N*m/rad)')
-    p.add_argument('--damping', type=float, default=0.0, help='N*s/m (N*m*s/rad)')
+    p.add_argument('model', nargs='?', help=(
+        'model file, or the name of an installed example; wins over --mass, --stiffness and '
+        '--damping'))
+    for spec in OFFLINE_PARAMETERS:
+        _add_parameter_option(p, spec)
     p.add_argument('--duration', type=float, required=True, help='simulated seconds')
-    p.add_argument('--rate', type=float, default=100.0, help='steps per second (Hz)')
-    p.add_argument('--initial-position', type=float, default=0.0)
-    p.add_argument('--initial-velocity', type=float, default=0.0)
-    p.add_argument('--excitation', choices=EXCITATION_TYPES, default='none')
-    p.add_argument('--amplitude', type=float, default=0.0)
-    p.add_argument('--frequency', type=float, default=1.0, help='Hz')
-    p.add_argument('--phase', type=float, default=0.0, help='rad')
-    p.add_argument('--offset', type=float, default=0.0)
-    p.add_argument('--start-time', type=float, default=0.0, help='s')
-    p.add_argument('--waveform', choices=WAVEFORMS, default='square')
-    p.add_argument('--harmonics', type=int, default=5)
-    p.add_argument('--fourier-cosine', type=_numbers, default=(), help='a_1,a_2,...')
-    p.add_argument('--fourier-sine', type=_numbers, default=(), help='b_1,b_2,...')
-    p.add_argument('--impulse', type=float, default=0.0, help='N*s')
-    p.add_argument('--period', type=float, default=0.0, help='impulse repeat period, s')
-    p.add_argument('--joint-name', default='sdof')
-    p.add_argument('--topic', default='/sdof/state')
+    p.add_argument('--topic', default=absolute(STATE_TOPIC),
+                   help='topic of the JointState messages in a bag (default %(default)s)')
     p.add_argument('--output', required=True,
                    help='a .csv file, - for CSV on standard output, or a rosbag2 directory '
                         '(mcap storage) to create')
     return p
 
 
-def _system(options):
-    if options.model:
-        return load_model(resolve_model_path(options.model)).system()
-    if options.mass is None or options.stiffness is None:
-        raise ValueError('give a model file, or --mass and --stiffness')
-    return SdofSystem(options.mass, options.stiffness, options.damping)
+def parameter_values(options, model=None):
+    """
+    Return the oscillator parameter set the parsed options give, checked as the node does.
+
+    Parameters
+    ----------
+    options : argparse.Namespace
+        From parser().
+    model : EquivalentModel, optional
+        A reduced model file, whose mass, stiffness and damping replace the options'.
+
+    Returns
+    -------
+    dict
+        Parameter name to value, for every one of OFFLINE_PARAMETERS.
+
+    Raises
+    ------
+    ValueError
+        With the reason of the first broken rule, naming the parameter.
+
+    """
+    values = {spec.name: spec.coerce(vars(options)[spec.name]) for spec in OFFLINE_PARAMETERS}
+    reason = validate(OFFLINE_PARAMETERS, values)
+    if reason is None and model is not None:
+        # The node sets a model's coefficients through its parameters, which check them again.
+        values.update(mass=model.mass, stiffness=model.stiffness, damping=model.damping)
+        reason = validate(OFFLINE_PARAMETERS, values)
+    if reason is None:
+        reason = check_oscillator(values)
+    if reason is not None:
+        raise ValueError(reason)
+    return values
 
 
 def write_csv(rows, stream):
-    """Write the rows with a header line, at full double precision."""
+    """
+    Write the rows with a header line, at full double precision.
+
+    Parameters
+    ----------
+    rows : numpy.ndarray
+        From exact_response, in the order of RESPONSE_COLUMNS.
+    stream : file
+        A text stream to write to.
+
+    """
     writer = csv.writer(stream, lineterminator='\n')
     writer.writerow(RESPONSE_COLUMNS)
     for row in rows:
@@ -95,7 +142,23 @@ def write_csv(rows, stream):
 
 
 def write_bag(rows, path, rate, joint_name, topic):
-    """Write sdof/state JointState messages, stamped on the simulation grid, to an mcap bag."""
+    """
+    Write sdof/state JointState messages, stamped on the simulation grid, to an mcap bag.
+
+    Parameters
+    ----------
+    rows : numpy.ndarray
+        From exact_response, in the order of RESPONSE_COLUMNS.
+    path : str
+        The rosbag2 directory to create.
+    rate : float
+        Steps per second (Hz): message k is stamped k/rate s after 0.
+    joint_name : str
+        JointState.name of every message.
+    topic : str
+        The topic the messages are recorded on.
+
+    """
     import numpy as np
     from rosbags.rosbag2 import StoragePlugin
     from rosbags.rosbag2 import Writer
@@ -120,27 +183,40 @@ def write_bag(rows, path, rate, joint_name, topic):
 
 
 def main(argv=None):
-    """Run the simulation; exit 1 with a one-line reason on bad input."""
+    """
+    Run the simulation and write its output.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line after the program name; by default sys.argv[1:].
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 with a one-line reason on standard error for bad input.
+
+    """
     options = parser().parse_args(sys.argv[1:] if argv is None else argv)
     try:
-        if not 0.0 < options.rate <= MAX_RATE_HZ:
-            raise ValueError(f'--rate must be > 0 and <= {MAX_RATE_HZ:g} Hz')
-        if not options.duration > 0.0:
-            raise ValueError('--duration must be > 0 s')
-        system = _system(options)
-        excitation = Excitation(
-            kind=options.excitation, amplitude=options.amplitude,
-            frequency=options.frequency, phase=options.phase, offset=options.offset,
-            start_time=options.start_time, waveform=options.waveform,
-            harmonics=options.harmonics, fourier_cosine=options.fourier_cosine,
-            fourier_sine=options.fourier_sine, impulse=options.impulse, period=options.period)
+        model = load_model(resolve_model_path(options.model)) if options.model else None
+        values = parameter_values(options, model)
+        if not (options.duration > 0.0 and math.isfinite(options.duration)):
+            raise ValueError('--duration must be finite and > 0 s')
     except (ModelError, ValueError) as error:
         print(f'error: {error}', file=sys.stderr)
         return 1
-    steps = round(options.duration * options.rate)
+    rate = values['rate']
+    steps = round(options.duration * rate)
     began = time.perf_counter()
-    rows = exact_response(system, 1.0 / options.rate, steps, options.initial_position,
-                          options.initial_velocity, excitation)
+    try:
+        rows = exact_response(system_from(values), 1.0 / rate, steps,
+                              values['initial_position'], values['initial_velocity'],
+                              excitation_from(values))
+    except MemoryError:
+        print(f'error: {steps + 1} rows (--duration x --rate) do not fit in memory',
+              file=sys.stderr)
+        return 1
     elapsed = time.perf_counter() - began
     if options.output == '-':
         write_csv(rows, sys.stdout)
@@ -152,6 +228,6 @@ def main(argv=None):
             print(f'error: {options.output} exists; rosbag2 will not overwrite a bag',
                   file=sys.stderr)
             return 1
-        write_bag(rows, options.output, options.rate, options.joint_name, options.topic)
+        write_bag(rows, options.output, rate, values['joint_name'], options.topic)
     print(f'{steps} steps in {elapsed:.3f} s ({steps / elapsed:.0f} steps/s)', file=sys.stderr)
     return 0
