@@ -32,6 +32,11 @@ from _harness import percentile
 from _harness import start
 from _harness import stop
 from _harness import table
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import FORCE_TOPIC
+from sdof_ros.interface.names import OSCILLATOR_NODE
+from sdof_ros.interface.names import STATE_TOPIC
 
 RATE = 1000.0
 
@@ -46,8 +51,8 @@ def force_latency(samples):
         seen.setdefault(message.effort[0], time.monotonic())
 
     def setup(node):
-        node.create_subscription(JointState, '/sdof/state', on_state, 100)
-        handles['force'] = node.create_publisher(Float64, '/sdof/force', 10)
+        node.create_subscription(JointState, absolute(STATE_TOPIC), on_state, 100)
+        handles['force'] = node.create_publisher(Float64, absolute(FORCE_TOPIC), 10)
 
     process = start([BIN / 'oscillator', '--ros-args', '-p', f'rate:={RATE}',
                      '-p', 'force_timeout:=0.0'])
@@ -85,9 +90,9 @@ def parameter_latency(samples):
                 ratios.append((time.monotonic(), values['damping_ratio']))
 
     def setup(node):
-        node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, on_diagnostics, 10)
         handles['client'] = node.create_client(SetParameters,
-                                               '/sdof_oscillator/set_parameters')
+                                               absolute(OSCILLATOR_NODE) + '/set_parameters')
 
     oscillator = start([BIN / 'oscillator', '--ros-args', '-p', 'mass:=1.0',
                         '-p', 'stiffness:=100.0'])

@@ -38,6 +38,9 @@ from _harness import start
 from _harness import stop
 from _harness import table
 import numpy as np
+from sdof_ros.interface.names import absolute
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import STATE_TOPIC
 
 PUBLISHERS = ('oscillator', 'timer (SingleThreadedExecutor)', 'timer (EventsExecutor)',
               'sleeping thread (the floor)')
@@ -70,13 +73,13 @@ def measure(publisher, rate, duration):
                 lateness_p99.append(float(values['lateness_p99_us']))
 
     def setup(node):
-        node.create_subscription(JointState, '/sdof/state', on_state, 100)
-        node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+        node.create_subscription(JointState, absolute(STATE_TOPIC), on_state, 100)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, on_diagnostics, 10)
 
     listener = Listener(setup)
     process = start(command(publisher, rate, duration))
     try:
-        listener.wait_for(lambda: listener.node.count_publishers('/sdof/state') > 0, 30.0)
+        listener.wait_for(lambda: listener.node.count_publishers(absolute(STATE_TOPIC)) > 0, 30.0)
         time.sleep(2.0)  # let it settle after start-up
         cpu_before, wall_before = cpu_seconds(process.pid), time.monotonic()
         recording[0] = True

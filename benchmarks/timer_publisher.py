@@ -35,6 +35,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.experimental import EventsExecutor
+from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.nodes.state_message import StateSerializer
 from sdof_ros.physics.integrator import ExactIntegrator
 from sdof_ros.physics.system import SdofSystem
@@ -50,7 +51,7 @@ def main():
     options = parser.parse_args()
     rclpy.init()
     node = rclpy.create_node('timer_publisher')
-    publisher = node.create_publisher(JointState, 'sdof/state', 10)
+    publisher = node.create_publisher(JointState, STATE_TOPIC, 10)
     period = 1.0 / options.rate
     integrator = ExactIntegrator(SdofSystem(1.0, 100.0, 1.0), period, 0.1, 0.0)
     message = JointState(name=['sdof'])

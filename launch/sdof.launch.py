@@ -28,6 +28,8 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 from sdof_ros.interface.bag_record import recorder
 from sdof_ros.interface.bag_record import recording_arguments
+from sdof_ros.interface.names import DIAGNOSTICS_NODE
+from sdof_ros.interface.names import OSCILLATOR_NODE
 
 
 def generate_launch_description():
@@ -48,9 +50,9 @@ def generate_launch_description():
                               description='follow /clock (publish_clock:=true, Gazebo, or '
                                           'ros2 bag play --clock)'),
         *recording_arguments(),
-        Node(package='sdof_ros', executable='oscillator', name='sdof_oscillator',
+        Node(package='sdof_ros', executable='oscillator', name=OSCILLATOR_NODE,
              namespace=namespace, parameters=parameters, output='screen', emulate_tty=True),
-        Node(package='sdof_ros', executable='diagnostics', name='sdof_diagnostics',
+        Node(package='sdof_ros', executable='diagnostics', name=DIAGNOSTICS_NODE,
              namespace=namespace, parameters=parameters, output='screen', emulate_tty=True),
         recorder(),
     ])

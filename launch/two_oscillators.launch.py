@@ -30,6 +30,8 @@ from launch import LaunchDescription
 from launch_ros.actions import Node
 from sdof_ros.interface.bag_record import recorder
 from sdof_ros.interface.bag_record import recording_arguments
+from sdof_ros.interface.names import DIAGNOSTICS_NODE
+from sdof_ros.interface.names import OSCILLATOR_NODE
 
 NAMESPACES = ('left', 'right')
 
@@ -41,10 +43,10 @@ def generate_launch_description():
     nodes = []
     for namespace in NAMESPACES:
         nodes += [
-            Node(package='sdof_ros', executable='oscillator', name='sdof_oscillator',
+            Node(package='sdof_ros', executable='oscillator', name=OSCILLATOR_NODE,
                  namespace=namespace, parameters=[params, extra[namespace]],
                  output='screen', emulate_tty=True),
-            Node(package='sdof_ros', executable='diagnostics', name='sdof_diagnostics',
+            Node(package='sdof_ros', executable='diagnostics', name=DIAGNOSTICS_NODE,
                  namespace=namespace, parameters=[params], output='screen', emulate_tty=True),
         ]
     return LaunchDescription([*recording_arguments(), *nodes, recorder(NAMESPACES)])

@@ -33,6 +33,8 @@ def pytest_configure(config):
     if sys.prefix not in prefixes:
         os.environ['AMENT_PREFIX_PATH'] = os.pathsep.join([p for p in prefixes if p]
                                                           + [sys.prefix])
+    # A node that crashes prints every thread's Python stack, which the failing test shows.
+    os.environ['PYTHONFAULTHANDLER'] = '1'
     # Subprocess nodes print their logs at once, so a failing test shows them.
     os.environ['PYTHONUNBUFFERED'] = '1'
     os.environ['RCUTILS_LOGGING_BUFFERED_STREAM'] = '0'

@@ -15,6 +15,7 @@
 """Force and impulse from other nodes, reset and pause, through a real sdof_oscillator."""
 
 import math
+import time
 
 import pytest
 from ros_harness import stamp_ns
@@ -108,8 +109,12 @@ def test_held_force_drives_the_exact_forced_response_then_times_out(plant, probe
         t = (stamp_ns(state) - stamp_ns(start)) * 1e-9  # ints first: 1e9 s stamps lose ns
         expected = 5.0 / K + (y0 + (v0 + 10.0 * y0) * t) * math.exp(-10.0 * t)
         assert state.position[0] == pytest.approx(expected, abs=1e-12)
-    # With no more messages the force returns to zero after force_timeout = 0.3 s.
+    # With no more messages the force returns to zero force_timeout = 0.3 s after the node
+    # got the last one: never sooner after it was sent, and not several timeouts later.
+    last_sent = time.monotonic()
+    force.publish(Float64(data=5.0))
     assert probe.spin_until(lambda: states[-1].effort[0] == 0.0, 30.0)
+    assert 0.3 <= time.monotonic() - last_sent < 0.3 + 2.0
 
 
 def test_bad_force_messages_are_dropped_with_a_warning(plant, probe):

@@ -147,11 +147,19 @@ def test_a_rate_it_cannot_keep_is_logged_and_warned(launch, probe):
     assert probe.spin_until(warned_with_slipped_steps, 30.0), (timing[before:], process.stderr)
     assert probe.spin_until(lambda: f'cannot keep {rate_hz:g} Hz' in process.stderr, 10.0), \
         process.stderr
-    # The backlog was dropped, not burst out: the stamps go on along the one 10 ms grid.
     count = len(recorder.messages)
     assert probe.spin_until(lambda: len(recorder.messages) > count + 20, 30.0)
+    # The stamps go on along the one 10 ms grid: simulation time skips nothing.
     stamps = [stamp_ns(m) for m in recorder.messages]
     assert {b - a for a, b in zip(stamps, stamps[1:])} == {10_000_000}
+    # The backlog of some 250 steps was dropped, not burst out: after the freeze the messages
+    # come at about the rate again (a burst would bring all 250 within milliseconds).
+    arrivals = recorder.arrivals
+    resumed = next(i for i in range(1, len(arrivals)) if arrivals[i] - arrivals[i - 1] > 2.0)
+    soon_after = [t for t in arrivals[resumed:] if t - arrivals[resumed] < 0.5]
+    assert len(soon_after) < 150, len(soon_after)
+    slipped = max(int(timing_values(s)['slipped_steps']) for s in timing[before:])
+    assert slipped >= 100, slipped
     # And once it keeps its pace again it says so.
     assert probe.spin_until(lambda: timing[-1].level == DiagnosticStatus.OK, 30.0), \
         timing[before:]

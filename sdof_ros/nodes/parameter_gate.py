@@ -33,7 +33,21 @@ class ParameterStartupError(RuntimeError):
 
 
 def descriptor_for(spec):
-    """Return the ParameterDescriptor that documents a spec: description, unit, range."""
+    """
+    Return the ParameterDescriptor that documents a spec: description, unit, range.
+
+    Parameters
+    ----------
+    spec : sdof_ros.interface.parameter_spec.ParameterSpec
+        The parameter's row of its table.
+
+    Returns
+    -------
+    rcl_interfaces.msg.ParameterDescriptor
+        What `ros2 param describe` shows: the description with its unit, the rule in words
+        as additional_constraints, the range of a number, and read_only.
+
+    """
     descriptor = ParameterDescriptor(
         name=spec.name,
         description=spec.description + (f' [{spec.unit}]' if spec.unit else ''),

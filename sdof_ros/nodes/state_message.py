@@ -46,6 +46,11 @@ class StateSerializer:
     """
     Serialized sensor_msgs/JointState of one joint, with stamp, position, velocity, effort.
 
+    Parameters
+    ----------
+    joint_name : str
+        JointState.name[0]; any UTF-8 text.
+
     Raises
     ------
     ValueError
@@ -74,7 +79,22 @@ class StateSerializer:
             raise ValueError('patching the serialized JointState does not round-trip')
 
     def serialize(self, seconds, nanoseconds, position, velocity, effort):
-        """Return the serialized message with this stamp and state (bytes for publish())."""
+        """
+        Return the serialized message with this stamp and state.
+
+        Parameters
+        ----------
+        seconds, nanoseconds : int
+            The header stamp.
+        position, velocity, effort : float
+            q (m or rad), dq/dt (m/s or rad/s) and the applied force (N or N*m).
+
+        Returns
+        -------
+        bytes
+            The CDR serialization, as Publisher.publish() takes it.
+
+        """
         buffer = self._buffer
         self._stamp.pack_into(buffer, self._stamp_offset, seconds, nanoseconds)
         pack, (p, v, e) = self._number.pack_into, self._number_offsets

@@ -185,10 +185,7 @@ class ExternalForce(HeldForce):
             The held force, or 0.0 when none was received or it timed out.
 
         """
-        # value(self._now()) inlined: this runs once per step, and a plant with no force
-        # sent to it does not read the clock at all.
+        # This runs once per step: a plant with no force sent to it does not read the clock.
         if self._received is None:
             return 0.0
-        if self.timeout > 0.0 and self._now() - self._received > self.timeout:
-            return 0.0
-        return self._value
+        return self.value(self._now())

@@ -184,7 +184,8 @@ class Stepper:
             else:
                 self._pacer.restart(period)
             # A backlog of one step is never dropped: the current step always runs.
-            self._backlog_limit = max(1, int(MAX_LAG / self._pacer.period))
+            # Rounded from the rate itself: MAX_LAG / period truncates 2999.9999 to 2999.
+            self._backlog_limit = max(1, round(MAX_LAG * self._rate_hz * self._real_time_factor))
         self._window = (self._now(), self.steps_done, self.slipped_steps)
         self._lateness = []
 

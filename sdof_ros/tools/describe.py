@@ -67,7 +67,22 @@ def _number(value, unit=''):
 
 
 def table(model, characteristics):
-    """Return the human-readable explanation of the reduction."""
+    """
+    Return the human-readable explanation of the reduction.
+
+    Parameters
+    ----------
+    model : sdof_ros.physics.equivalent.EquivalentModel
+        The reduced model file.
+    characteristics : sdof_ros.physics.characteristics.Characteristics
+        Its regime, stability and modal quantities.
+
+    Returns
+    -------
+    str
+        Each element's contribution, the equivalent m, k, c and the diagnostics.
+
+    """
     units = model.units
     ch = characteristics
     header = ('#', 'type', 'value', 'unit', 'ratio', 'formula',
@@ -105,7 +120,20 @@ def table(model, characteristics):
 
 
 def main(argv=None):
-    """Print the reduction of a model file; exit 1 with a one-line reason if it is bad."""
+    """
+    Print the reduction of a model file.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line after the program name; sys.argv[1:] by default.
+
+    Returns
+    -------
+    int
+        The exit status: 0, or 1 with a one-line reason on standard error for a bad file.
+
+    """
     parser = argparse.ArgumentParser(
         prog='describe', description='Reduce a model file to its equivalent SDOF model.')
     parser.add_argument('model', help='model file (YAML), or the name of an installed example')
