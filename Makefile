@@ -8,7 +8,7 @@ VENV ?= .venv
 VENV_PYTHON := $(VENV)/bin/python
 INSTALLED := $(VENV)/.installed
 PACKAGE_FILES := requirements.txt setup.py setup.cfg package.xml resource/sdof_ros \
-	$(wildcard config/*.yaml config/models/*.yaml launch/*.py)
+	$(wildcard config/*.yaml config/models/*.yaml config/tables/*.csv launch/*.py)
 
 # DDS discovery stays on this machine unless the caller says otherwise.
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST

@@ -88,7 +88,7 @@ def main():
         ways = [
             ('sdof_ros ExactIntegrator.step loop', 'exact',
              lambda: integrator_loop(n, excitation)),
-            ('sdof_ros offline.simulate (with energy ledger)', 'exact',
+            ('sdof_ros physics.offline.exact_response (with energy ledger)', 'exact',
              lambda: exact_response(SYSTEM, DT, n, 0.01, 0.0, excitation)),
             ('plain Python loop, same recurrence', 'force held over each step (ZOH)',
              lambda: plain_loop(n, force)),

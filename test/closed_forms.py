@@ -69,3 +69,44 @@ def forced_closed_form(m, k, c, terms, constant, w, phase, x0, v0):
     vp0 = sum(p[1](0.0) for p in parts)
     homogeneous = free_response(m, k, c, x0 - xp0, v0 - vp0)
     return lambda t: static + sum(p[0](t) for p in parts) + homogeneous(t)
+
+
+def free_state(m, k, c, x0, v0):
+    """
+    Return (x(t), dx/dt(t)) functions of the free motion from (x0, v0) at t = 0.
+
+    Distinct poles s1, s2 = (-c +- sqrt(c^2 - 4 m k)) / (2 m), complex when underdamped:
+    x = A exp(s1 t) + B exp(s2 t), A + B = x0, A s1 + B s2 = v0. Repeated poles (critical
+    damping): x = (x0 + (v0 + wn x0) t) exp(-wn t).
+    """
+    disc = complex(c * c - 4.0 * m * k) ** 0.5
+    if disc == 0.0:
+        wn = c / (2.0 * m)
+        return (lambda t: (x0 + (v0 + wn * x0) * t) * np.exp(-wn * t),
+                lambda t: (v0 - wn * (v0 + wn * x0) * t) * np.exp(-wn * t))
+    s1, s2 = (-c + disc) / (2.0 * m), (-c - disc) / (2.0 * m)
+    a = (v0 - s2 * x0) / (s1 - s2)
+    b = x0 - a
+    return (lambda t: (a * np.exp(s1 * t) + b * np.exp(s2 * t)).real,
+            lambda t: (a * s1 * np.exp(s1 * t) + b * s2 * np.exp(s2 * t)).real)
+
+
+def base_motion_steady_state(m, k, c, amplitude, w, phase):
+    """
+    Return (x_p, dx_p/dt) of the absolute motion under support motion y = Y sin(w t + phase).
+
+    The textbook transmissibility form: x_p = X sin(w t + phase - alpha) with
+    X / Y = sqrt(k^2 + (c w)^2) / sqrt((k - m w^2)^2 + (c w)^2) and
+    alpha = atan2(m c w^3, k (k - m w^2) + (c w)^2).
+    """
+    magnitude = amplitude * math.hypot(k, c * w) / math.hypot(k - m * w * w, c * w)
+    alpha = math.atan2(m * c * w ** 3, k * (k - m * w * w) + (c * w) ** 2)
+    return (lambda t: magnitude * np.sin(w * t + phase - alpha),
+            lambda t: magnitude * w * np.cos(w * t + phase - alpha))
+
+
+def with_transient(particular, m, k, c, x0, v0):
+    """Return (x, dx/dt) = particular + the free motion matching (x0, v0) at t = 0."""
+    xp, vp = particular
+    xh, vh = free_state(m, k, c, x0 - float(xp(0.0)), v0 - float(vp(0.0)))
+    return (lambda t: xp(t) + xh(t)), (lambda t: vp(t) + vh(t))

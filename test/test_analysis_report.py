@@ -16,12 +16,15 @@
 
 import json
 import math
+import re
 
 from closed_forms import free_response
 import numpy as np
 import pytest
 from sdof_ros.analysis.bag import Recording
 from sdof_ros.analysis.bag import Status
+from sdof_ros.analysis.frf import FrfError
+from sdof_ros.analysis.identification import IdentificationError
 from sdof_ros.analysis.report import analyze
 from sdof_ros.analysis.report import model_status
 from sdof_ros.physics.characteristics import characterize
@@ -31,7 +34,10 @@ from sdof_ros.physics.characteristics import key_values
 from sdof_ros.physics.characteristics import MASS_DEPENDENT_FIELDS
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.system import SdofSystem
+from sdof_ros.tools.analyze import table
 from sdof_ros.tools.describe import summary
+from sweep_records import closed_form
+from sweep_records import stepped_sine
 
 
 def status(stamp_ns, target, m, k, c):
@@ -233,3 +239,74 @@ def test_describe_analyze_and_diagnostics_serialise_the_characteristics_alike(tm
             assert reported[name] == described[name], name
         else:
             assert reported[name] == pytest.approx(described[name], rel=1e-6), name
+
+
+FRF_POINT = {'frequency_hz': float, 'magnitude': float, 'phase': float,
+             'model_magnitude': MAYBE, 'model_phase': MAYBE, 'force_amplitude': float,
+             'cycles': int, 'fitted_from': float, 'fitted_to': float}
+
+
+def sweep_recording(statuses=(), effort=True):
+    # m = 1, k = 100, c = 1 (zeta = 0.05), five frequencies around omega_n = 10 rad/s.
+    t, x, f = stepped_sine(1.0, 100.0, 1.0, np.geomspace(1.0, 2.5, 5), dwell=6.0)
+    stamps = np.round(t * 1e9).astype(np.int64)
+    return Recording(path='memory', topic='/sdof/state', joint='sdof', stamps_ns=stamps,
+                     position=x, velocity=None, effort=f if effort else None,
+                     statuses=list(statuses))
+
+
+def test_the_frequency_response_joins_the_report_only_when_asked():
+    recorded = [status(1, '/sdof_oscillator', 1.0, 100.0, 1.0)]
+    with_frf = analyze(sweep_recording(recorded), frequency_response=True)
+    printed = json.loads(with_frf.report.to_json())
+    assert list(printed)[-1] == 'frf'
+    assert conforms(printed, dict(LAYOUT, frf=[FRF_POINT] * 5)), printed
+    for point in printed['frf']:
+        # The model's values: H(i w) of the recorded m, k and c, in closed form.
+        magnitude, phase = closed_form(1.0, 100.0, 1.0, point['frequency_hz'])
+        assert point['model_magnitude'] == pytest.approx(magnitude, rel=1e-12)
+        assert point['model_phase'] == pytest.approx(phase, rel=1e-12)
+        assert point['magnitude'] == pytest.approx(magnitude, rel=1e-3)
+        assert point['phase'] == pytest.approx(phase, abs=1e-3)
+    assert [p.as_dict() for p in with_frf.frequency_response.points] == printed['frf']
+
+    # Without it, the very text of before: the same object less frf, and no frf key at all.
+    without = analyze(sweep_recording(recorded))
+    assert without.frequency_response is None and without.report.frf is None
+    del printed['frf']
+    assert without.report.to_json() == json.dumps(printed, indent=2)
+    assert conforms(json.loads(without.report.to_json()), LAYOUT)
+
+    # No recorded model: measured values only.
+    alone = analyze(sweep_recording(), frequency_response=True).report.as_dict()['frf']
+    assert {(p['model_magnitude'], p['model_phase']) for p in alone} == {(None, None)}
+
+
+def test_a_frequency_response_needs_an_effort_and_a_sine_in_it():
+    with pytest.raises(FrfError, match='/sdof/state records no effort'):
+        analyze(sweep_recording(effort=False), frequency_response=True)
+    # Free motion, its effort all zeros.
+    with pytest.raises(FrfError, match='the recorded effort has no sinusoidal dwell'):
+        analyze(recording(), frequency_response=True)
+    # Both are identification errors: analyze prints them as such.
+    assert issubclass(FrfError, IdentificationError)
+
+
+def test_the_table_gives_a_row_per_frequency_and_the_models_resonance():
+    recorded = [status(1, '/sdof_oscillator', 1.0, 100.0, 1.0)]
+    report = analyze(sweep_recording(recorded), frequency_response=True).report
+    lines = table(report).splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith('frequency (Hz)'))
+    assert re.split(r'\s{2,}', lines[header]) == [
+        'frequency (Hz)', 'magnitude', 'phase (rad)', 'model magnitude', 'model phase (rad)']
+    rows = [line.split() for line in lines[header + 1:header + 6]]
+    assert rows == [[f'{value:.6g}' for value in (p.frequency_hz, p.magnitude, p.phase,
+                                                  p.model_magnitude, p.model_phase)]
+                    for p in report.frf]
+    # zeta = 0.05: the peak at omega_n sqrt(1 - 2 zeta^2), 1 / (2 zeta sqrt(1 - zeta^2)) / k.
+    top = max(report.frf, key=lambda p: p.magnitude)
+    peak = 10.0 * math.sqrt(1.0 - 2.0 * 0.05 ** 2) / (2.0 * math.pi)
+    height = 1.0 / (2.0 * 0.05 * math.sqrt(1.0 - 0.05 ** 2)) / 100.0
+    assert lines[header + 6] == (f'largest measured magnitude {top.magnitude:.6g} at '
+                                 f'{top.frequency_hz:.6g} Hz; the model peaks at {peak:.6g} Hz '
+                                 f'with {height:.6g}')

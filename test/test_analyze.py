@@ -379,3 +379,108 @@ def test_joint_chooses_one_of_several(tmp_path):
     first_joint = analyze(bag, '--topic', '/joint_states')
     assert first_joint.returncode == 1
     assert 'too little motion' in first_joint.stderr
+
+
+# A stepped-sine sweep of the lightly damped UNDERDAMPED system (zeta = 0.05), 0.9 to 2.4 Hz
+# across omega_n / 2 pi = 1.59 Hz, 9 frequencies of 5 s each (not settled near resonance:
+# the transient lives 1 / (zeta omega_n) = 2 s), switched on at 0.25 s.
+SWEEP = {'mass': 1.0, 'stiffness': 100.0, 'damping': 1.0, 'start': 0.9, 'stop': 2.4,
+         'steps': 9, 'dwell': 5.0, 'amplitude': 2.0, 'start_time': 0.25}
+
+
+def receptance(m, k, c, frequency):
+    """Return (|H|, lag) of H(i w) = 1 / (k - m w^2 + i c w), in closed form."""
+    w = 2.0 * math.pi * frequency
+    return 1.0 / math.hypot(k - m * w * w, c * w), math.atan2(c * w, k - m * w * w)
+
+
+@pytest.fixture(scope='module')
+def sweep_bag(tmp_path_factory):
+    bag = tmp_path_factory.mktemp('sweep') / 'sweep'
+    s = SWEEP
+    result = subprocess.run(
+        [str(BIN / 'simulate'), '--mass', str(s['mass']), '--stiffness', str(s['stiffness']),
+         '--damping', str(s['damping']), '--initial-position', '0.0', '--excitation', 'sweep',
+         '--amplitude', str(s['amplitude']), '--start-time', str(s['start_time']),
+         '--sweep-start', str(s['start']), '--sweep-stop', str(s['stop']),
+         '--sweep-steps', str(s['steps']), '--sweep-dwell', str(s['dwell']),
+         '--duration', str(s['start_time'] + s['steps'] * s['dwell'] + 1.0), '--rate', '100',
+         '--output', str(bag)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    return bag
+
+
+@pytest.fixture(scope='module')
+def sweep_report(sweep_bag):
+    return report_of(sweep_bag, '--frf')
+
+
+def test_a_simulated_sweep_gives_the_closed_form_frequency_response(sweep_bag, sweep_report):
+    points = sweep_report['frf']
+    # The frequencies come from the recorded effort, and are the sweep's.
+    assert [p['frequency_hz'] for p in points] == pytest.approx(
+        np.geomspace(SWEEP['start'], SWEEP['stop'], SWEEP['steps']), rel=1e-9)
+    m, k, c = SWEEP['mass'], SWEEP['stiffness'], SWEEP['damping']
+    for point in points:
+        magnitude, phase = receptance(m, k, c, point['frequency_hz'])
+        assert point['magnitude'] == pytest.approx(magnitude, rel=1e-3), point
+        assert point['phase'] == pytest.approx(phase, abs=1e-3), point
+        assert point['force_amplitude'] == pytest.approx(SWEEP['amplitude'], rel=1e-9)
+        # simulate records no /diagnostics: no model to put beside them.
+        assert (point['model_magnitude'], point['model_phase']) == (None, None)
+    # Without --frf the report has no frf at all, and the rest is the same.
+    without = report_of(sweep_bag)
+    assert without == {key: value for key, value in sweep_report.items() if key != 'frf'}
+
+
+def test_the_frf_table_and_the_bode_diagram(sweep_bag, sweep_report, tmp_path):
+    from matplotlib import image
+    png = tmp_path / 'bode.png'
+    result = analyze(sweep_bag, '--frf', '--plot', png)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    header = lines.index(next(line for line in lines if line.startswith('frequency (Hz)')))
+    assert lines[header].split('  ')[0] == 'frequency (Hz)'
+    assert 'model phase (rad)' in lines[header]
+    # A row per frequency: the JSON's numbers to six digits, and no model to compare with.
+    rows = [line.split() for line in lines[header + 1:header + 1 + SWEEP['steps']]]
+    points = sweep_report['frf']
+    assert rows == [[f'{p[name]:.6g}' for name in ('frequency_hz', 'magnitude', 'phase')]
+                    + ['-', '-'] for p in points]
+    assert lines[header + 1 + SWEEP['steps']].startswith('largest measured magnitude')
+    # The figure grows a third row, the Bode diagram: magnitude and phase, each drawn.
+    pixels = image.imread(str(png))[:, :, :3]
+    assert pixels.shape[:2] == (1200, 1200)
+    for columns in (slice(0, 600), slice(600, 1200)):
+        panel = pixels[820:1200, columns].reshape(-1, 3)
+        ink = panel[np.any(panel < 0.9, axis=1)]
+        assert len(ink) > 0.02 * len(panel)
+        assert len(np.unique(np.round(ink, 1), axis=0)) > 5
+
+
+def test_frf_of_a_record_without_a_sweep_is_an_error(simulated_bag):
+    result = analyze(simulated_bag, '--frf', '--quiet')
+    assert result.returncode == 1
+    assert result.stderr.startswith('error: no frequency response: the recorded effort has no '
+                                    'sinusoidal dwell')
+    assert result.stderr.count('\n') == 1
+
+
+def test_a_recorded_sweep_of_the_node_beside_its_model(tmp_path):
+    # The live node, its /diagnostics giving the model: three dwells of 3 s around resonance,
+    # from 16 s on, so that the recorder, which joins a second or two of wall time after the
+    # node starts, has them all.
+    bag = record(tmp_path, 'mcap', UNDERDAMPED + [
+        '-p', 'excitation.type:=sweep', '-p', 'excitation.amplitude:=1.0',
+        '-p', 'excitation.start_time:=16.0', '-p', 'excitation.sweep_start:=1.3',
+        '-p', 'excitation.sweep_stop:=1.9', '-p', 'excitation.sweep_steps:=3',
+        '-p', 'excitation.sweep_dwell:=3.0'], messages=2600, real_time_factor=6.0)
+    points = report_of(bag, '--frf')['frf']
+    assert [p['frequency_hz'] for p in points] == pytest.approx(
+        np.geomspace(1.3, 1.9, 3), rel=1e-9)
+    for point in points:
+        magnitude, phase = receptance(1.0, 100.0, 1.0, point['frequency_hz'])
+        assert point['magnitude'] == pytest.approx(magnitude, rel=1e-3), point
+        assert point['phase'] == pytest.approx(phase, abs=1e-3), point
+        assert point['model_magnitude'] == pytest.approx(magnitude, rel=1e-12)
+        assert point['model_phase'] == pytest.approx(phase, rel=1e-12)

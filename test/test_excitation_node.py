@@ -18,6 +18,12 @@ import math
 
 from closed_forms import forced_closed_form
 from closed_forms import free_response
+from force_references import at_stamps
+from force_references import lsim_response
+from force_references import sine_pieces_response
+from force_references import sweep_force
+from force_references import sweep_pieces
+from force_references import TableForce
 import numpy as np
 import pytest
 from ros_harness import stamp_ns
@@ -114,4 +120,127 @@ def test_bad_excitation_is_refused_and_can_be_switched_off(launch, probe):
     count = len(states)
     assert probe.spin_until(lambda: len(states) >= count + 10, 5.0)
     assert states[-1].effort[0] == 0.0
+    assert process.interrupt() == 0
+
+
+# With /clock published the simulation starts its time at 0, so a message's stamp is its
+# excitation time and any message checks on its own: no need to catch the first one.
+CLOCKED = ['-p', 'publish_clock:=true', '-p', 'rate:=200.0', '-p', 'real_time_factor:=4.0',
+           '-p', f'mass:={M}', '-p', f'stiffness:={K}', '-p', f'damping:={C}',
+           '-p', f'initial_position:={X0}', '-p', f'initial_velocity:={V0}']
+
+
+def _start_clocked(launch, probe, *parameters):
+    ros_arguments = list(CLOCKED)
+    for parameter in parameters:
+        ros_arguments += ['-p', parameter]
+    process = launch('oscillator', ros_arguments=ros_arguments)
+    states = []
+    probe.node.create_subscription(JointState, '/sdof/state', states.append, 1000)
+    return process, states
+
+
+def _until(probe, process, states, seconds):
+    """Spin until a message stamped at or after seconds has come; generous for a busy host."""
+    assert probe.spin_until(lambda: states and stamp_ns(states[-1]) >= seconds * 1e9, 60.0), (
+        process.stderr)
+
+
+def _columns(states):
+    t = np.array([stamp_ns(s) * 1e-9 for s in states])
+    return (t, np.array([s.position[0] for s in states]),
+            np.array([s.effort[0] for s in states]))
+
+
+def test_a_table_through_the_node_matches_lsim(launch, probe, tmp_path):
+    # Corners between the node's 5 ms stamps (on lsim's 1 ms grid): the node splits its
+    # steps at them; the table ends at 0.4 N and the force drops to the offset there.
+    table = tmp_path / 'push.csv'
+    table.write_text('t,force\n0.0,0.0\n0.037,1.5\n0.101,-0.8\n0.303,0.4\n')
+    process, states = _start_clocked(
+        launch, probe, 'excitation.type:=table', f'excitation.table:={table}',
+        'excitation.amplitude:=2.0', 'excitation.offset:=0.25', 'excitation.start_time:=0.2')
+    _until(probe, process, states, 1.2)
+    t, x, effort = _columns(states)
+    force = TableForce([0.0, 0.037, 0.101, 0.303], [0.0, 1.5, -0.8, 0.4], 2.0, 0.25, 0.2)
+    grid, reference, _ = lsim_response(M, K, C, X0, V0, force, t[-1], 1e-3)
+    exact = at_stamps(grid, reference, t)
+    assert np.max(np.abs(x - exact)) <= 1e-9 * np.max(np.abs(exact))
+    np.testing.assert_allclose(effort, force(t), rtol=0, atol=1e-12)
+    assert process.interrupt() == 0
+
+
+def test_base_motion_through_the_node_follows_a_change_of_stiffness(launch, probe):
+    y, frequency, phase = 0.02, 1.2, 0.3
+    process, states = _start_clocked(
+        launch, probe, 'excitation.type:=base', f'excitation.amplitude:={y}',
+        f'excitation.frequency:={frequency}', f'excitation.phase:={phase}')
+    _until(probe, process, states, 0.5)
+    [result] = probe.set_parameters('/sdof_oscillator', {'stiffness': 150.0})
+    assert result.successful, result.reason
+
+    def support_force(k, t):  # c dy/dt + k y
+        theta = W * t + phase
+        return C * y * W * np.cos(theta) + k * y * np.sin(theta)
+
+    def stiffer(state):
+        t = stamp_ns(state) * 1e-9
+        return abs(state.effort[0] - support_force(150.0, t)) <= 1e-9
+
+    # Messages published before the change may still be queued here: wait for the new force.
+    assert probe.spin_until(lambda: any(stiffer(s) for s in states[-50:]), 30.0)
+    count = len(states)
+    assert probe.spin_until(lambda: len(states) >= count + 50, 30.0)
+    t, x, effort = _columns(states)
+
+    before = np.abs(effort - support_force(K, t)) <= 1e-9
+    after = np.abs(effort - support_force(150.0, t)) <= 1e-9
+    assert np.all(before | after)
+    switch = int(np.argmax(after))  # the first message of the stiffer system
+    assert switch > 0 and before[:switch].all() and after[switch:].all()
+    # Before: the closed form of the absolute q. After: the stiffer system's, from the state
+    # of the last message before it (the node switches between two steps).
+    exact = forced_closed_form(M, K, C, [(1, C * y * W, K * y)], 0.0, W, phase, X0, V0)(
+        t[:switch])
+    assert np.max(np.abs(x[:switch] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    last = states[switch - 1]
+    t0 = t[switch - 1]
+    exact = forced_closed_form(M, 150.0, C, [(1, C * y * W, 150.0 * y)], 0.0, W,
+                               W * t0 + phase, last.position[0], last.velocity[0])(
+        t[switch - 1:] - t0)
+    assert np.max(np.abs(x[switch - 1:] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    assert process.interrupt() == 0
+
+
+def test_an_unbalance_through_the_node(launch, probe):
+    mu, e, frequency = 0.05, 0.02, 1.5
+    w = 2 * math.pi * frequency
+    process, states = _start_clocked(
+        launch, probe, 'excitation.type:=unbalance', f'excitation.unbalance_mass:={mu}',
+        f'excitation.eccentricity:={e}', f'excitation.frequency:={frequency}',
+        'excitation.offset:=0.3')
+    _until(probe, process, states, 1.2)
+    t, x, effort = _columns(states)
+    exact = forced_closed_form(M, K, C, [(1, 0.0, mu * e * w * w)], 0.3, w, 0.0, X0, V0)(t)
+    assert np.max(np.abs(x - exact)) <= 1e-9 * np.max(np.abs(exact))
+    np.testing.assert_allclose(effort, 0.3 + mu * e * w * w * np.sin(w * t), rtol=0,
+                               atol=1e-12)
+    assert process.interrupt() == 0
+
+
+def test_a_sweep_through_the_node_switches_between_stamps(launch, probe):
+    # Switches at 0.1 + j * 0.4013 s, none on a 5 ms stamp: each splits a step.
+    frequencies = [1.0, 2.0, 4.0]
+    process, states = _start_clocked(
+        launch, probe, 'excitation.type:=sweep', 'excitation.amplitude:=2.0',
+        'excitation.phase:=0.3', 'excitation.start_time:=0.1', 'excitation.sweep_start:=1.0',
+        'excitation.sweep_stop:=4.0', 'excitation.sweep_steps:=3',
+        'excitation.sweep_dwell:=0.4013')
+    _until(probe, process, states, 1.6)
+    t, x, effort = _columns(states)
+    pieces = sweep_pieces(2.0, 0.0, 0.3, 0.1, frequencies, 0.4013)
+    exact = sine_pieces_response(M, K, C, X0, V0, pieces)(t)
+    assert np.max(np.abs(x - exact)) <= 1e-9 * np.max(np.abs(exact))
+    np.testing.assert_allclose(effort, sweep_force(2.0, 0.0, 0.3, 0.1, frequencies, 0.4013)(t),
+                               rtol=0, atol=1e-11)
     assert process.interrupt() == 0

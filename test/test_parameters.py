@@ -27,6 +27,7 @@ from sdof_ros.interface.parameters import excitation_from
 from sdof_ros.interface.parameters import OFFLINE_PARAMETERS
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.interface.parameters import system_from
+from sdof_ros.physics.force_table import ForceTable
 
 SPECS = {spec.name: spec for spec in OSCILLATOR_PARAMETERS}
 DEFAULTS = {spec.name: spec.default for spec in OSCILLATOR_PARAMETERS}
@@ -111,6 +112,8 @@ def test_command_line_options_are_the_names_with_dashes_and_the_old_short_ones()
         '--excitation-type', '--excitation')
     assert command_line_options(SPECS['excitation.fourier_cosine']) == (
         '--excitation-fourier-cosine', '--fourier-cosine')
+    # Issue 15 spells it `simulate --excitation table --table FILE`.
+    assert command_line_options(SPECS['excitation.table']) == ('--excitation-table', '--table')
     every = [option for spec in OFFLINE_PARAMETERS for option in command_line_options(spec)]
     assert len(every) == len(set(every))
 
@@ -123,6 +126,8 @@ def test_command_line_options_are_the_names_with_dashes_and_the_old_short_ones()
     ('excitation.fourier_cosine', '1, ,2', [1.0, 2.0]),
     ('excitation.fourier_cosine', '', []),
     ('publish_clock', 'True', True),
+    ('excitation.repeat', 'false', False),
+    ('excitation.sweep_steps', '1000', 1000),
     ('joint_name', 'arm joint', 'arm joint'),
 ])
 def test_from_text_reads_the_parameters_type(name, text, value):
@@ -157,3 +162,62 @@ def test_diagnostics_coefficients_obey_the_oscillators_rules():
             assert (diagnostics[name].check(value) is None) == (SPECS[name].check(value) is None)
         assert diagnostics[name].default == SPECS[name].default
         assert diagnostics[name].unit == SPECS[name].unit
+
+
+@pytest.mark.parametrize('name, good, bad, words', [
+    ('excitation.sweep_start', 1e5, 0.0, 'below the minimum'),
+    ('excitation.sweep_stop', 1e-3, 1e5 + 1, 'above the maximum'),
+    ('excitation.sweep_steps', 1, 1001, 'above the maximum'),
+    ('excitation.sweep_steps', 1000, 0, 'below the minimum'),
+    ('excitation.sweep_dwell', 1e-3, 0.0, 'below the minimum'),
+    ('excitation.unbalance_mass', 0.0, -1e-3, 'below the minimum'),
+    ('excitation.eccentricity', 0.0, -1e-3, 'below the minimum'),
+    ('excitation.repeat', True, 1, 'wrong type int'),
+    ('excitation.table', 'a.csv', 1.0, 'wrong type float'),
+])
+def test_the_rules_of_the_new_excitation_parameters(name, good, bad, words):
+    spec = SPECS[name]
+    assert spec.offline
+    assert spec.check(good) is None
+    assert words in spec.check(bad) and spec.check(bad).startswith(f'{name} must be ')
+
+
+def test_the_type_rule_lists_every_excitation():
+    rule = SPECS['excitation.type'].describe_rule()
+    assert rule.endswith('table, base, unbalance, sweep')
+    for kind in ('table', 'base', 'unbalance', 'sweep'):
+        assert SPECS['excitation.type'].check(kind) is None
+        assert kind in SPECS['excitation.type'].description
+
+
+def test_excitation_from_carries_the_new_fields_and_the_table_of_a_table_type():
+    table = ForceTable([0.0, 1.0], [2.0, 4.0])
+    values = {**DEFAULTS, 'excitation.type': 'table', 'excitation.repeat': True,
+              'excitation.amplitude': 3.0}
+    excitation = excitation_from(values, table)
+    assert excitation.table is table and excitation.repeat
+    assert excitation.force(0.5) == 3.0 * 3.0
+    sweep = excitation_from({**DEFAULTS, 'excitation.type': 'sweep',
+                             'excitation.sweep_start': 2.0, 'excitation.sweep_stop': 32.0,
+                             'excitation.sweep_steps': 5, 'excitation.sweep_dwell': 0.5}, table)
+    assert sweep.sweep_frequencies() == pytest.approx((2.0, 4.0, 8.0, 16.0, 32.0))
+    assert sweep.sweep_dwells()[-1][:2] == (2.0, 2.5)
+    # Only a table excitation holds the table (so the others compare as before).
+    assert sweep.table is None
+    unbalance = excitation_from({**DEFAULTS, 'excitation.type': 'unbalance',
+                                 'excitation.unbalance_mass': 0.5,
+                                 'excitation.eccentricity': 0.01,
+                                 'excitation.frequency': 2.0})
+    assert unbalance.unbalance_force == pytest.approx(0.5 * 0.01 * (4 * math.pi) ** 2)
+
+
+def test_joint_check_of_the_new_excitations():
+    assert check_oscillator({**DEFAULTS, 'excitation.type': 'table'}) == (
+        'excitation: a table excitation needs a table (excitation.table), got none')
+    table = ForceTable([0.0, 1.0], [0.0, 1.0])
+    assert check_oscillator({**DEFAULTS, 'excitation.type': 'table'}, table) is None
+    # The force of a support motion, c dy/dt + k y, is checked on the system it drives.
+    base = {**DEFAULTS, 'excitation.type': 'base', 'excitation.amplitude': 1e10}
+    assert check_oscillator(base) is None
+    reason = check_oscillator({**base, 'stiffness': 1e300})
+    assert reason.startswith('excitation: ') and 'overflows' in reason

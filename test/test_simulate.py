@@ -15,12 +15,18 @@
 """The simulate executable: CSV and rosbag2 output, checked against closed forms."""
 
 import math
+import os
 from pathlib import Path
 import subprocess
 import sys
 
 from closed_forms import forced_closed_form
 from closed_forms import free_response
+from force_references import lsim_response
+from force_references import sine_pieces_response
+from force_references import sweep_force
+from force_references import sweep_pieces
+from force_references import TableForce
 import numpy as np
 import pytest
 
@@ -121,6 +127,14 @@ def test_every_offline_parameter_is_an_option_with_the_nodes_default_and_text():
     ('--fourier-sine', '--excitation-fourier-sine', '0,,2'),
     ('--impulse', '--excitation-impulse', '0.2'),
     ('--period', '--excitation-period', '0.7'),
+    ('--table', '--excitation-table', 'triangle_pulse.csv'),
+    ('--repeat', '--excitation-repeat', 'true'),
+    ('--unbalance-mass', '--excitation-unbalance-mass', '0.1'),
+    ('--eccentricity', '--excitation-eccentricity', '0.02'),
+    ('--sweep-start', '--excitation-sweep-start', '2'),
+    ('--sweep-stop', '--excitation-sweep-stop', '20'),
+    ('--sweep-steps', '--excitation-sweep-steps', '4'),
+    ('--sweep-dwell', '--excitation-sweep-dwell', '3'),
 ])
 def test_the_old_spellings_set_the_same_parameter(short, full, text):
     common = ['--duration', '1', '--output', '-']
@@ -150,6 +164,10 @@ def test_a_model_file_wins_over_mass_stiffness_and_damping():
     ('--excitation', 'sine', 'excitation.type', 'sine'),
     ('--fourier-sine', ','.join(['1'] * 101), 'excitation.fourier_sine', [1.0] * 101),
     ('--joint-name', ' ', 'joint_name', ' '),
+    ('--repeat', 'yes', 'excitation.repeat', 'yes'),
+    ('--sweep-steps', '0', 'excitation.sweep_steps', 0),
+    ('--sweep-start', '0', 'excitation.sweep_start', 0.0),
+    ('--eccentricity', '-0.1', 'excitation.eccentricity', -0.1),
 ])
 def test_a_rejected_option_gives_the_nodes_reason_and_exit_1(option, text, name, value):
     result = run(option, text, '--duration', '1', '--output', '-')
@@ -172,3 +190,133 @@ def test_bad_input_gives_one_line_and_exit_1(arguments, message):
     result = run(*arguments)
     assert result.returncode == 1
     assert result.stderr.strip().count('\n') == 0 and message in result.stderr
+
+
+def _csv(result, out):
+    assert result.returncode == 0, result.stderr
+    return np.genfromtxt(out, delimiter=',', names=True)
+
+
+@pytest.mark.parametrize('repeat', [False, True])
+def test_a_table_matches_lsim_of_the_piecewise_linear_force(tmp_path, repeat):
+    # Corners off the 10 ms output grid but on lsim's 1 ms one: the force is exact between
+    # the samples simulate writes. The table ends at a non-zero force, so it jumps there.
+    table = tmp_path / 'push.csv'
+    table.write_text('t,force\n0.0,0.5\n0.037,1.5\n0.101,-0.8\n0.303,0.4\n')
+    out = tmp_path / 'table.csv'
+    m, k, c, x0, v0, amplitude, offset, start = 2.0, 50.0, 0.4, 0.01, -0.1, 3.0, 0.25, 0.2
+    result = run('--mass', str(m), '--stiffness', str(k), '--damping', str(c),
+                 '--initial-position', str(x0), '--initial-velocity', str(v0),
+                 '--excitation', 'table', '--table', str(table), '--repeat', str(repeat).lower(),
+                 '--amplitude', str(amplitude), '--offset', str(offset), '--start-time',
+                 str(start), '--rate', '100', '--duration', '3', '--output', str(out))
+    data = _csv(result, out)
+    force = TableForce([0.0, 0.037, 0.101, 0.303], [0.5, 1.5, -0.8, 0.4], amplitude, offset,
+                       start, repeat)
+    grid, x, _ = lsim_response(m, k, c, x0, v0, force, 3.0, 1e-3)
+    exact = x[::10]
+    assert np.max(np.abs(data['x'] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    np.testing.assert_allclose(data['f'], force(data['t']), rtol=0, atol=1e-12)
+    # Repeated, the 3 s hold about ten periods; otherwise the force is the offset after it.
+    assert (data['f'][-1] == offset) != repeat
+
+
+def test_a_bare_table_name_finds_the_installed_example(tmp_path):
+    # An install with the package's config/tables, found through the ament index: the one
+    # that make or colcon would make, without reinstalling this tree.
+    prefix = tmp_path / 'prefix'
+    index = prefix / 'share' / 'ament_index' / 'resource_index' / 'packages'
+    index.mkdir(parents=True)
+    (index / 'sdof_ros').write_text('')
+    tables = prefix / 'share' / 'sdof_ros' / 'config' / 'tables'
+    tables.mkdir(parents=True)
+    example = Path(__file__).resolve().parents[1] / 'config' / 'tables' / 'triangle_pulse.csv'
+    (tables / example.name).write_text(example.read_text())
+    environment = {**os.environ, 'AMENT_PREFIX_PATH': str(prefix)}
+    common = ['--excitation', 'table', '--amplitude', '2', '--duration', '1', '--output', '-']
+    by_name = subprocess.run([SIMULATE, '--table', example.name, *common], cwd=tmp_path,
+                             env=environment, capture_output=True, text=True, timeout=120)
+    by_path = run('--table', str(example), *common)
+    assert by_name.returncode == by_path.returncode == 0, by_name.stderr
+    assert by_name.stdout == by_path.stdout
+    # The triangle: 0 at 0 s, 1 N at 0.1 s, 0 at 0.2 s, scaled by the amplitude.
+    rows = np.genfromtxt(by_path.stdout.splitlines(), delimiter=',', names=True)
+    np.testing.assert_allclose(rows['f'][:22], np.interp(rows['t'][:22], [0, 0.1, 0.2],
+                                                         [0, 2, 0]), atol=1e-12)
+
+
+def test_base_motion_and_unbalance_match_their_closed_forms(tmp_path):
+    m, k, c, x0, v0 = 1.5, 80.0, 0.9, 0.02, 0.1
+    frequency, phase = 1.7, 0.4
+    w = 2 * math.pi * frequency
+    common = ['--mass', str(m), '--stiffness', str(k), '--damping', str(c),
+              '--initial-position', str(x0), '--initial-velocity', str(v0), '--frequency',
+              str(frequency), '--phase', str(phase), '--rate', '500', '--duration', '10']
+    # The support y = Y sin(theta) pushes through the spring and the damper: c Y w cos + k Y sin.
+    y = 0.03
+    data = _csv(run(*common, '--excitation', 'base', '--amplitude', str(y), '--output',
+                    str(tmp_path / 'base.csv')), tmp_path / 'base.csv')
+    exact = forced_closed_form(m, k, c, [(1, c * y * w, k * y)], 0.0, w, phase, x0, v0)(
+        data['t'])
+    assert np.max(np.abs(data['x'] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    theta = w * data['t'] + phase
+    np.testing.assert_allclose(data['f'], c * y * w * np.cos(theta) + k * y * np.sin(theta),
+                               rtol=0, atol=1e-11)
+    # The rotating unbalance: m_u e w^2 sin(theta); the amplitude option plays no part.
+    mu, e = 0.2, 0.015
+    data = _csv(run(*common, '--excitation', 'unbalance', '--unbalance-mass', str(mu),
+                    '--eccentricity', str(e), '--amplitude', '99', '--offset', '0.3',
+                    '--output', str(tmp_path / 'unbalance.csv')), tmp_path / 'unbalance.csv')
+    exact = forced_closed_form(m, k, c, [(1, 0.0, mu * e * w * w)], 0.3, w, phase, x0, v0)(
+        data['t'])
+    assert np.max(np.abs(data['x'] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    np.testing.assert_allclose(data['f'], 0.3 + mu * e * w * w * np.sin(theta), rtol=0,
+                               atol=1e-12)
+
+
+def test_a_sweep_steps_through_log_spaced_frequencies_exactly(tmp_path):
+    m, k, c, x0, v0 = 1.0, 100.0, 1.0, 0.01, 0.0
+    amplitude, offset, phase, start, dwell = 2.0, 0.1, 0.3, 0.25, 1.0137
+    out = tmp_path / 'sweep.csv'
+    data = _csv(run('--mass', str(m), '--stiffness', str(k), '--damping', str(c),
+                    '--initial-position', str(x0), '--excitation', 'sweep', '--amplitude',
+                    str(amplitude), '--offset', str(offset), '--phase', str(phase),
+                    '--start-time', str(start), '--sweep-start', '0.5', '--sweep-stop', '4.5',
+                    '--sweep-steps', '5', '--sweep-dwell', str(dwell), '--rate', '200',
+                    '--duration', '7', '--output', str(out)), out)
+    # 0.5 * 3^(j/2): 0.5, 0.866, 1.5, 2.598, 4.5 Hz, each a sine from the phase at its switch.
+    frequencies = [0.5 * 3 ** (j / 2) for j in range(5)]
+    pieces = sweep_pieces(amplitude, offset, phase, start, frequencies, dwell)
+    exact = sine_pieces_response(m, k, c, x0, v0, pieces)(data['t'])
+    assert np.max(np.abs(data['x'] - exact)) <= 1e-9 * np.max(np.abs(exact))
+    force = sweep_force(amplitude, offset, phase, start, frequencies, dwell)
+    np.testing.assert_allclose(data['f'], force(data['t']), rtol=0, atol=1e-11)
+    assert data['f'][-1] == offset  # the free decay after the last dwell
+
+
+@pytest.mark.parametrize('text, reason', [
+    ('t,force\n0.0,1.0\n0.2,2.0\n0.1,0.0\n', 'line 4: t = 0.1 is not after the previous t = 0.2'),
+    ('t,force\n0.0,1.0\n0.1,nan\n', 'line 3: force = nan is not finite'),
+    ('', 'empty: no header line with t and force'),
+    ('time,force\n0,1\n', "line 1: no column 't' in the header"),
+])
+def test_a_bad_table_gives_one_line_with_the_file_and_exit_1(tmp_path, text, reason):
+    table = tmp_path / 'bad.csv'
+    table.write_text(text)
+    result = run('--excitation', 'table', '--table', str(table), '--duration', '1',
+                 '--output', '-')
+    assert result.returncode == 1 and result.stdout == ''
+    assert result.stderr.strip().count('\n') == 0
+    assert result.stderr.startswith(f'error: {table}: {reason}'), result.stderr
+
+
+def test_a_table_type_without_a_table_or_with_a_missing_one_exits_1(tmp_path):
+    result = run('--excitation', 'table', '--duration', '1', '--output', '-')
+    assert result.returncode == 1
+    assert result.stderr.strip() == ('error: excitation: a table excitation needs a table '
+                                     '(excitation.table), got none')
+    missing = tmp_path / 'missing.csv'
+    result = run('--excitation', 'table', '--table', str(missing), '--duration', '1',
+                 '--output', '-')
+    assert result.returncode == 1
+    assert result.stderr.strip() == f'error: {missing}: cannot read: No such file or directory'

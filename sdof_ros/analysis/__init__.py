@@ -17,6 +17,7 @@ Identification of a recorded or live motion (no rclpy).
 
 :func:`read_recording` reads one joint and the recorded diagnostics from a rosbag2;
 :func:`fit_arx` and :func:`fit_decrement` identify omega_n and zeta from samples;
+:func:`measure_frequency_response` measures the steady state at each dwell of a sweep;
 :func:`analyze` puts them together with the energy and the recorded model into an
 :class:`AnalysisReport` of typed results, whose :meth:`AnalysisReport.as_dict` is the
 analyze --json object.
@@ -25,6 +26,13 @@ analyze --json object.
 from sdof_ros.analysis.bag import read_recording
 from sdof_ros.analysis.bag import Recording
 from sdof_ros.analysis.bag import RecordingError
+from sdof_ros.analysis.frf import Dwell
+from sdof_ros.analysis.frf import find_dwells
+from sdof_ros.analysis.frf import FrequencyResponse
+from sdof_ros.analysis.frf import FrfError
+from sdof_ros.analysis.frf import FrfPoint
+from sdof_ros.analysis.frf import measure_frequency_response
+from sdof_ros.analysis.frf import receptance
 from sdof_ros.analysis.identification import fit_arx
 from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import IdentificationError
@@ -43,7 +51,8 @@ from sdof_ros.analysis.report import RecordedModel
 
 __all__ = [
     'Analysis', 'AnalysisReport', 'analyze', 'ArxCoefficients', 'ArxMethod', 'DecrementMethod',
-    'EnergyReport', 'fit_arx', 'fit_decrement', 'IdentificationError', 'MethodEstimate',
-    'MethodEstimates', 'ModalPair', 'ModelComparison', 'read_recording', 'Recording',
-    'RecordedModel', 'RecordingError',
+    'Dwell', 'EnergyReport', 'find_dwells', 'fit_arx', 'fit_decrement', 'FrequencyResponse',
+    'FrfError', 'FrfPoint', 'IdentificationError', 'measure_frequency_response',
+    'MethodEstimate', 'MethodEstimates', 'ModalPair', 'ModelComparison', 'read_recording',
+    'receptance', 'Recording', 'RecordedModel', 'RecordingError',
 ]

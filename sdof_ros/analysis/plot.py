@@ -12,13 +12,21 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The four-panel PNG of analyze --plot, drawn with matplotlib's Agg backend (no display)."""
+"""
+The PNG of analyze --plot, drawn with matplotlib's Agg backend (no display).
+
+Four panels; with analyze --frf, a Bode diagram of the measured frequency response below them.
+"""
 
 import math
 
 import numpy as np
 
-__all__ = ['amplitude_spectrum', 'fitted_free_response', 'plot']
+from sdof_ros.analysis.frf import lag
+from sdof_ros.analysis.frf import receptance
+from sdof_ros.analysis.frf import resonance
+
+__all__ = ['amplitude_spectrum', 'bode_model', 'fitted_free_response', 'plot']
 
 
 def fitted_free_response(analysis):
@@ -83,16 +91,46 @@ def amplitude_spectrum(times, displacement):
     return np.fft.rfftfreq(padded, dt), amplitude
 
 
+def bode_model(report):
+    """
+    Return the model the Bode diagram draws: the recorded one, or else the identified one.
+
+    Parameters
+    ----------
+    report : AnalysisReport
+        What analyze() found.
+
+    Returns
+    -------
+    (str, (float, float, float)) or None
+        A label and (m, k, c): the recorded model's, or without one the equivalent
+        coefficients identified from the force; None when there are neither.
+
+    """
+    model = report.diagnostics.model
+    if model is not None and None not in (model.mass, model.stiffness, model.damping):
+        return 'recorded model', (model.mass, model.stiffness, model.damping)
+    identified = (report.equivalent_mass, report.equivalent_stiffness,
+                  report.equivalent_damping)
+    if None not in identified:
+        return 'identified model', identified
+    return None
+
+
 def plot(analysis, path):
     """
     Write the PNG: x(t) with the fitted envelope, phase portrait, energy, spectrum.
+
+    With a frequency response (analyze --frf), a Bode diagram below them: the magnitude on
+    log axes and the phase lag, the measured points over the model's curve, the resonance
+    marked.
 
     Parameters
     ----------
     analysis : Analysis
         What analyze() found.
     path : str or path-like
-        Where to write the PNG (1200 x 800 pixels).
+        Where to write the PNG (1200 x 800 pixels; 1200 x 1200 with the Bode diagram).
 
     """
     import matplotlib
@@ -102,7 +140,9 @@ def plot(analysis, path):
     report = analysis.report
     ch = report.characteristics
     t, x, v = analysis.times, analysis.recording.position, analysis.velocity
-    figure, axes = pyplot.subplots(2, 2, figsize=(12, 8), constrained_layout=True)
+    bode = analysis.frequency_response is not None
+    figure, axes = pyplot.subplots(3 if bode else 2, 2, figsize=(12, 12 if bode else 8),
+                                   constrained_layout=True)
     figure.suptitle(
         f'{report.topic} [{report.joint}]: {ch.regime.replace("_", " ")}, '
         f'omega_n = {_text(ch.natural_frequency)} rad/s, '
@@ -159,10 +199,52 @@ def plot(analysis, path):
     spectrum.set(title='amplitude spectrum (Hann window)', xlabel='frequency (Hz)',
                  ylabel='amplitude (m or rad)')
 
+    if bode:
+        _bode(axes[2, 0], axes[2, 1], report)
     for axis in axes.flat:
         axis.grid(True, alpha=0.3)
     figure.savefig(path, dpi=100)
     pyplot.close(figure)
+
+
+def _bode(magnitude, phase, report):
+    """Draw the measured points over the model's curve, the resonance marked."""
+    points = report.frf
+    frequencies = np.array([point.frequency_hz for point in points])
+    measured = np.array([point.magnitude for point in points])
+    lags = np.array([point.phase for point in points])
+    model = bode_model(report)
+    if model is not None:
+        label, coefficients = model
+        low, high = frequencies.min() / 1.5, frequencies.max() * 1.5
+        grid = np.geomspace(low, high, 800)
+        peak = resonance(*coefficients)
+        if peak is not None and low < peak[0] < high:
+            grid = np.sort(np.append(grid, peak[0]))  # the curve passes through its peak
+        h = receptance(*coefficients, grid)
+        finite = np.isfinite(h)
+        magnitude.plot(grid[finite], np.abs(h[finite]), color='tab:red', linewidth=1.0,
+                       label=label)
+        phase.plot(grid[finite], lag(h[finite]), color='tab:red', linewidth=1.0, label=label)
+        if peak is not None and low < peak[0] < high:
+            for axis in (magnitude, phase):
+                axis.axvline(peak[0], color='tab:gray', linestyle='--', linewidth=1.0,
+                             label=f'model resonance {peak[0]:.4g} Hz')
+    top = int(np.argmax(measured))
+    magnitude.plot(frequencies, measured, 'o', color='tab:blue', markersize=4,
+                   label='measured')
+    magnitude.plot(frequencies[top], measured[top], 'D', color='tab:orange', markersize=8,
+                   label=f'largest measured, {frequencies[top]:.4g} Hz')
+    phase.plot(frequencies, lags, 'o', color='tab:blue', markersize=4, label='measured')
+    magnitude.set_xscale('log')
+    magnitude.set_yscale('log')
+    phase.set_xscale('log')
+    magnitude.set(title='frequency response: magnitude', xlabel='frequency (Hz)',
+                  ylabel='|q / f| (m/N or rad/(N m))')
+    phase.set(title='frequency response: phase lag of q behind f', xlabel='frequency (Hz)',
+              ylabel='phase lag (rad)')
+    for axis in (magnitude, phase):
+        axis.legend(loc='best', fontsize='small')
 
 
 def _text(value):

@@ -29,6 +29,10 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from sdof_ros.analysis.frf import FrequencyResponse
+from sdof_ros.analysis.frf import FrfError
+from sdof_ros.analysis.frf import FrfPoint
+from sdof_ros.analysis.frf import measure_frequency_response
 from sdof_ros.analysis.identification import ArxFit
 from sdof_ros.analysis.identification import consecutive
 from sdof_ros.analysis.identification import DecrementFit
@@ -475,6 +479,9 @@ class AnalysisReport:
         The stored energy and its decay.
     diagnostics : ModelComparison
         The comparison with the recorded model.
+    frf : tuple of FrfPoint or None
+        The measured frequency response, a point per dwell of a sweep; None when it was not
+        asked for.
 
     """
 
@@ -493,6 +500,7 @@ class AnalysisReport:
     method_spread: ModalPair
     energy: EnergyReport
     diagnostics: ModelComparison
+    frf: Optional[Tuple[FrfPoint, ...]] = None
 
     def as_dict(self):
         """
@@ -503,9 +511,11 @@ class AnalysisReport:
         dict
             bag ... gaps; the characteristics with the key names of describe --json, less
             those that need the mass; the equivalent coefficients; then methods,
-            method_spread, energy and diagnostics as objects. None for null.
+            method_spread, energy and diagnostics as objects; then, when it was asked for,
+            frf, a list of objects. None for null.
 
         """
+        frf = {} if self.frf is None else {'frf': [point.as_dict() for point in self.frf]}
         return {
             'bag': self.bag,
             'topic': self.topic,
@@ -522,6 +532,7 @@ class AnalysisReport:
             'method_spread': self.method_spread.as_dict(),
             'energy': self.energy.as_dict(),
             'diagnostics': self.diagnostics.as_dict(),
+            **frf,
         }
 
     def to_json(self, indent=2):
@@ -569,6 +580,8 @@ class Analysis:
         The logarithmic-decrement fit, None when it failed.
     report : AnalysisReport
         The typed results.
+    frequency_response : FrequencyResponse or None
+        The measured frequency response and its fit; None when it was not asked for.
 
     """
 
@@ -582,6 +595,7 @@ class Analysis:
     arx: ArxFit
     decrement: Optional[DecrementFit]
     report: AnalysisReport
+    frequency_response: Optional[FrequencyResponse] = None
 
 
 def _number(text):
@@ -673,7 +687,7 @@ def compare(identified, status, coefficient_sets, tolerance):
 
 
 def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
-            damping_tolerance=DEFAULT_DAMPING_TOLERANCE):
+            damping_tolerance=DEFAULT_DAMPING_TOLERANCE, frequency_response=False):
     """
     Identify the recorded motion and compare it with the recorded model.
 
@@ -685,6 +699,8 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
         As for :func:`compare`.
     damping_tolerance : float
         Relative tolerance for naming zeta = 0 and zeta = 1, as for fit_arx.
+    frequency_response : bool
+        Also measure the frequency response of the sweep in the record (analyze --frf).
 
     Returns
     -------
@@ -693,7 +709,8 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
     Raises
     ------
     IdentificationError
-        When the motion cannot identify a second-order system.
+        When the motion cannot identify a second-order system; FrfError, one, when a
+        frequency response is asked for and the record has no effort or no sinusoidal dwell.
 
     """
     t = recording.times
@@ -761,9 +778,28 @@ def analyze(recording, mismatch_tolerance=DEFAULT_MISMATCH_TOLERANCE,
                             final=float(energy[-1]), decay_rate=rate, loss_per_cycle=loss,
                             free_from=float(t[start]), fitted_at_free_from=fitted_start),
         diagnostics=compare(ch, status, coefficient_sets, mismatch_tolerance))
+    measured = None
+    if frequency_response:
+        measured = _frequency_response(recording, arx, report.diagnostics)
+        report = replace(report, frf=measured.points)
     return Analysis(recording=recording, times=t, velocity=v, force=f, free_start=start,
                     equilibrium=equilibrium, energy=energy, arx=arx, decrement=decrement,
-                    report=report)
+                    report=report, frequency_response=measured)
+
+
+def _frequency_response(recording, arx, diagnostics):
+    """Return the measured frequency response, beside the recorded model's where it has one."""
+    if recording.effort is None:
+        raise FrfError(f'no frequency response: {recording.topic} records no effort, and the '
+                       'force is what the response is measured against')
+    model = None
+    if diagnostics.found:
+        recorded = diagnostics.model
+        coefficients = (recorded.mass, recorded.stiffness, recorded.damping)
+        if all(value is not None for value in coefficients):
+            model = coefficients
+    return measure_frequency_response(recording.times, recording.position, recording.effort,
+                                      arx.s_poles, model)
 
 
 def identified_coefficients(arx):

@@ -12,7 +12,12 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Find model files: a path as given, or an example installed in the package's share."""
+"""
+Find the files parameters name: a path as given, or an example installed in the package's share.
+
+Model files (model_file, simulate's model) are looked up in config/models, force tables
+(excitation.table) in config/tables, both by the one rule of resolve_share_path.
+"""
 
 import os
 import sys
@@ -20,24 +25,28 @@ import sys
 from ament_index_python.packages import get_package_share_directory
 from ament_index_python.packages import PackageNotFoundError
 
-__all__ = ['MODELS_SUBDIRECTORY', 'resolve_model_path']
+__all__ = ['MODELS_SUBDIRECTORY', 'resolve_model_path', 'resolve_share_path',
+           'resolve_table_path', 'TABLES_SUBDIRECTORY']
 
 MODELS_SUBDIRECTORY = os.path.join('config', 'models')
+TABLES_SUBDIRECTORY = os.path.join('config', 'tables')
 
 
-def resolve_model_path(path):
+def resolve_share_path(path, subdirectory):
     """
-    Return the file a model_file value names.
+    Return the file a path parameter names, trying the installed examples second.
 
     A path that exists (absolute, or relative to the working directory) is taken as it is;
-    otherwise a bare name such as `lever.yaml` is looked up in share/sdof_ros/config/models,
+    otherwise a relative one such as `lever.yaml` is looked up in share/sdof_ros/<subdirectory>,
     found through the ament index (AMENT_PREFIX_PATH) or, when that is unset, under the
     interpreter's prefix.
 
     Parameters
     ----------
     path : str
-        The model_file value; ``~`` is expanded.
+        The parameter's value; ``~`` is expanded.
+    subdirectory : str
+        Where the examples are installed under share/sdof_ros, such as MODELS_SUBDIRECTORY.
 
     Returns
     -------
@@ -52,8 +61,44 @@ def resolve_model_path(path):
     share = _share_directory()
     if share is None:
         return expanded
-    candidate = os.path.join(share, MODELS_SUBDIRECTORY, expanded)
+    candidate = os.path.join(share, subdirectory, expanded)
     return candidate if os.path.exists(candidate) else expanded
+
+
+def resolve_model_path(path):
+    """
+    Return the file a model_file value names: as given, else an example in config/models.
+
+    Parameters
+    ----------
+    path : str
+        The model_file value, such as ``lever.yaml``; ``~`` is expanded.
+
+    Returns
+    -------
+    str
+        The file to load, as resolve_share_path finds it.
+
+    """
+    return resolve_share_path(path, MODELS_SUBDIRECTORY)
+
+
+def resolve_table_path(path):
+    """
+    Return the file an excitation.table value names: as given, else an example in config/tables.
+
+    Parameters
+    ----------
+    path : str
+        The excitation.table value, such as ``hammer_blow.csv``; ``~`` is expanded.
+
+    Returns
+    -------
+    str
+        The file to load, as resolve_share_path finds it.
+
+    """
+    return resolve_share_path(path, TABLES_SUBDIRECTORY)
 
 
 def _share_directory():

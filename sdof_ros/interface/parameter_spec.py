@@ -41,7 +41,7 @@ class ParameterSpec:
     ----------
     name : str
         The ROS parameter name, such as ``excitation.amplitude``.
-    default : float, int, bool, str or list of float
+    default : float, int, bool, str or list
         The value before anyone sets one; its type is the parameter's type.
     description : str
         What the parameter means, in a sentence or two (the ParameterDescriptor's
@@ -61,6 +61,8 @@ class ParameterSpec:
     offline : bool
         The parameter means something without a running node, so simulate takes it as an
         option.
+    element_kind : type
+        For a list, the type of its elements: float (a double array) or str (a string array).
 
     """
 
@@ -75,6 +77,7 @@ class ParameterSpec:
     rule: Optional[Callable[[object], Optional[str]]] = None
     rule_text: str = ''
     offline: bool = False
+    element_kind: type = float
 
     @property
     def kind(self):
@@ -106,7 +109,8 @@ class ParameterSpec:
             text = noun + (' ' + ' and '.join(bounds) if bounds else '')
         else:
             text = {bool: 'true or false', str: 'a string',
-                    list: 'a list of finite numbers'}[self.kind]
+                    list: ('a list of strings' if self.element_kind is str
+                           else 'a list of finite numbers')}[self.kind]
         if self.rule_text:
             text += ', ' + self.rule_text
         return text + (f' ({self.unit})' if self.unit and with_unit else '')
@@ -134,7 +138,8 @@ class ParameterSpec:
             if self.kind is int:
                 return int(text)
             if self.kind is list:
-                return [float(part) for part in text.split(',') if part.strip()]
+                return [self.element_kind(part.strip()) for part in text.split(',')
+                        if part.strip()]
         except ValueError:
             return text
         if self.kind is bool:
@@ -157,6 +162,8 @@ class ParameterSpec:
 
         """
         if self.kind is list:
+            if self.element_kind is str:
+                return ','.join(value)
             return ','.join(repr(float(v)) for v in value)
         if self.kind is bool:
             return 'true' if value else 'false'
@@ -183,6 +190,9 @@ class ParameterSpec:
             if as_float == value:
                 return as_float
         if self.kind is list and isinstance(value, (list, tuple, array.array)):
+            if self.element_kind is str:
+                # rclpy declares an empty list as a byte array: empty is empty whatever type.
+                return list(value) if all(isinstance(v, str) for v in value) else value
             if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
                 return [float(v) for v in value]
         return value
@@ -215,7 +225,10 @@ class ParameterSpec:
             return f'wrong type {type(value).__name__}, expected {self.kind.__name__}'
         if self.kind is float and not math.isfinite(value):
             return 'not finite'
-        if self.kind is list and not all(
+        if self.kind is list and self.element_kind is str:
+            if not all(isinstance(v, str) for v in value):
+                return 'an element is not a string'
+        elif self.kind is list and not all(
                 isinstance(v, float) and math.isfinite(v) for v in value):
             return 'an element is not a finite number'
         if self.minimum is not None:

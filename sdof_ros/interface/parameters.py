@@ -18,24 +18,28 @@ from dataclasses import replace
 
 import numpy as np
 
+from sdof_ros.interface.model_files import resolve_table_path
 from sdof_ros.interface.parameter_spec import node_name_or_empty
 from sdof_ros.interface.parameter_spec import non_empty
 from sdof_ros.interface.parameter_spec import ParameterSpec
+from sdof_ros.physics.assessment import DEFAULT_RESONANCE_WARNING
 from sdof_ros.physics.characteristics import DEFAULT_CRITICAL_TOLERANCE
 from sdof_ros.physics.excitation import Excitation
 from sdof_ros.physics.excitation import EXCITATION_TYPES
 from sdof_ros.physics.excitation import WAVEFORMS
+from sdof_ros.physics.force_table import load_force_table
 from sdof_ros.physics.integrator import discretize
 from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
     'check_oscillator', 'command_line_options', 'DIAGNOSTICS_PARAMETERS', 'excitation_from',
-    'MAX_HARMONICS', 'MAX_RATE_HZ', 'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS',
-    'system_from',
+    'load_excitation_table', 'MAX_HARMONICS', 'MAX_RATE_HZ', 'MAX_SWEEP_STEPS',
+    'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS', 'system_from',
 ]
 
 MAX_RATE_HZ = 100000.0
 MAX_HARMONICS = 100
+MAX_SWEEP_STEPS = 1000
 
 
 def _at_most_max_harmonics(values):
@@ -87,23 +91,34 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'Built-in excitation, zero before start_time: constant (amplitude + offset), '
                   'harmonic (offset + amplitude sin(theta)), periodic (offset + a waveform or '
                   'an explicit Fourier series), impulse (offset, plus impulse at start_time, '
-                  'repeated every period)',
+                  'repeated every period), table (offset + amplitude times the force of '
+                  'excitation.table, linear between its samples), base (offset + c dy/dt + '
+                  'k y of a support moving as y = amplitude sin(theta)), unbalance (offset + '
+                  'unbalance_mass eccentricity (2 pi frequency)^2 sin(theta)), sweep (offset + '
+                  'a sine of amplitude stepping through sweep_steps frequencies from '
+                  'sweep_start to sweep_stop, sweep_dwell each)',
                   rule=_one_of(EXCITATION_TYPES),
                   rule_text='one of ' + ', '.join(EXCITATION_TYPES), offline=True),
     ParameterSpec('excitation.amplitude', 0.0,
-                  'Constant: added to the offset; harmonic: the amplitude of the sine; '
-                  "periodic: the waveform's peak", unit='N or N*m', offline=True),
+                  'Constant: added to the offset; harmonic and sweep: the amplitude of the '
+                  "sine; periodic: the waveform's peak; table: the factor on the tabulated "
+                  'force (1: as tabulated); base: the amplitude Y of the support motion, in m '
+                  'or rad; not used by unbalance',
+                  unit='N or N*m (base: m or rad)', offline=True),
     ParameterSpec('excitation.frequency', 1.0,
-                  'Fundamental frequency of harmonic and periodic forces, which need it > 0',
+                  'Fundamental frequency of harmonic, periodic, base and unbalance '
+                  'excitations, which need it > 0',
                   unit='Hz', minimum=0.0, maximum=MAX_RATE_HZ, offline=True),
     ParameterSpec('excitation.phase', 0.0,
                   'Phase of the fundamental at start_time: '
-                  'theta = 2 pi frequency (t - start_time) + phase', unit='rad', offline=True),
+                  'theta = 2 pi frequency (t - start_time) + phase; a sweep starts every '
+                  'dwell at it', unit='rad', offline=True),
     ParameterSpec('excitation.offset', 0.0, 'Constant force added from start_time',
                   unit='N or N*m', offline=True),
     ParameterSpec('excitation.start_time', 0.0,
                   'Simulation time (since start or sdof/reset) at which the excitation begins; '
-                  'the force is zero before', unit='s', minimum=0.0, offline=True),
+                  'the force is zero before (a table starts its time axis here)', unit='s',
+                  minimum=0.0, offline=True),
     ParameterSpec('excitation.waveform', 'square', 'Waveform of a periodic excitation',
                   rule=_one_of(WAVEFORMS), rule_text='one of ' + ', '.join(WAVEFORMS),
                   offline=True),
@@ -125,6 +140,33 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
     ParameterSpec('excitation.period', 0.0,
                   'Repeat period of the impulse; 0 applies it once', unit='s', minimum=0.0,
                   offline=True),
+    ParameterSpec('excitation.table', '',
+                  'CSV file of a table excitation, columns t (s, increasing) and force (N or '
+                  'N*m), read each time this (or excitation.type table) is set; a relative '
+                  'path not found from the working directory finds an installed example such '
+                  'as triangle_pulse.csv; empty: none', offline=True),
+    ParameterSpec('excitation.repeat', False,
+                  'Repeat the table with its own length (last t - first t) as period; false: '
+                  'the force is zero before the first sample and after the last',
+                  offline=True),
+    ParameterSpec('excitation.unbalance_mass', 0.0,
+                  'Rotating unbalanced mass m_u of an unbalance excitation', unit='kg',
+                  minimum=0.0, offline=True),
+    ParameterSpec('excitation.eccentricity', 0.0,
+                  'Distance e of the unbalanced mass from the axis of rotation', unit='m',
+                  minimum=0.0, offline=True),
+    ParameterSpec('excitation.sweep_start', 0.5,
+                  'First frequency of a sweep', unit='Hz', minimum=0.0, exclusive_minimum=True,
+                  maximum=MAX_RATE_HZ, offline=True),
+    ParameterSpec('excitation.sweep_stop', 5.0,
+                  'Last frequency of a sweep', unit='Hz', minimum=0.0, exclusive_minimum=True,
+                  maximum=MAX_RATE_HZ, offline=True),
+    ParameterSpec('excitation.sweep_steps', 20,
+                  'Frequencies of a sweep, spaced logarithmically from sweep_start to '
+                  'sweep_stop', minimum=1, maximum=MAX_SWEEP_STEPS, offline=True),
+    ParameterSpec('excitation.sweep_dwell', 10.0,
+                  'Time a sweep stays at each frequency; the first part of each dwell is the '
+                  'transient', unit='s', minimum=0.0, exclusive_minimum=True, offline=True),
     ParameterSpec('model_file', '',
                   'Model file (YAML) reduced to mass, stiffness and damping at start-up and '
                   'each time this is set, winning over those given with it; a bare name such '
@@ -134,14 +176,31 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
 # The parameters simulate takes as options, in the table's order.
 OFFLINE_PARAMETERS = tuple(spec for spec in OSCILLATOR_PARAMETERS if spec.offline)
 
+def _node_names(values):
+    for value in values:
+        reason = node_name_or_empty(value) if value else 'an empty name'
+        if reason is not None:
+            return f'{value!r}: {reason}'
+    return None
+
+
 DIAGNOSTICS_PARAMETERS = (
     ParameterSpec('target_node', 'sdof_oscillator',
-                  'Oscillator node whose mass, stiffness and damping are followed (relative '
-                  "names resolve in this node's namespace); empty: use this node's own",
+                  'Oscillator node whose mass, stiffness, damping, rate and excitation are '
+                  "followed (relative names resolve in this node's namespace); empty: use this "
+                  "node's own mass, stiffness and damping",
                   rule=node_name_or_empty, rule_text='a node name or empty', read_only=True),
+    ParameterSpec('target_nodes', [],
+                  'Several oscillators to follow, one status each in this order and each '
+                  "one's regime on sdof/regime in its own namespace; when set, target_node is "
+                  'not used', rule=_node_names, rule_text='node names', read_only=True,
+                  element_kind=str),
     ParameterSpec('critical_damping_tolerance', DEFAULT_CRITICAL_TOLERANCE,
                   'Relative tolerance on a damping ratio of 1 that still counts as critical',
                   minimum=0.0, maximum=0.1),
+    ParameterSpec('resonance_warning', DEFAULT_RESONANCE_WARNING,
+                  'A magnification factor above this is reported as WARN, near resonance',
+                  minimum=1.0),
 ) + tuple(
     replace(spec, description=spec.description + ' (used when target_node is empty)',
             offline=False)
@@ -193,7 +252,32 @@ def system_from(values):
     return SdofSystem(values['mass'], values['stiffness'], values['damping'])
 
 
-def excitation_from(values):
+def load_excitation_table(path):
+    """
+    Return the force table an excitation.table value names, read and checked.
+
+    Parameters
+    ----------
+    path : str
+        The excitation.table value: a CSV file, or the name of an installed example
+        (sdof_ros.interface.model_files.resolve_table_path); empty for none.
+
+    Returns
+    -------
+    ForceTable or None
+        The table; None for an empty path.
+
+    Raises
+    ------
+    sdof_ros.physics.force_table.ForceTableError
+        With the one-line reason ``<file>: <reason>`` if it cannot be read or is not a
+        usable table (not increasing, non-finite, empty, too large).
+
+    """
+    return load_force_table(resolve_table_path(path)) if path else None
+
+
+def excitation_from(values, table=None):
     """
     Return the Excitation named by the excitation.* parameters.
 
@@ -201,6 +285,9 @@ def excitation_from(values):
     ----------
     values : dict
         Parameter name to value, holding every excitation.* parameter.
+    table : ForceTable or None
+        The table excitation.table names, already loaded (load_excitation_table), so that
+        building an excitation never reads a file; used by a table excitation only.
 
     Returns
     -------
@@ -220,10 +307,18 @@ def excitation_from(values):
         waveform=values['excitation.waveform'], harmonics=values['excitation.harmonics'],
         fourier_cosine=tuple(values['excitation.fourier_cosine']),
         fourier_sine=tuple(values['excitation.fourier_sine']),
-        impulse=values['excitation.impulse'], period=values['excitation.period'])
+        impulse=values['excitation.impulse'], period=values['excitation.period'],
+        table=table if values['excitation.type'] == 'table' else None,
+        repeat=values['excitation.repeat'],
+        unbalance_mass=values['excitation.unbalance_mass'],
+        eccentricity=values['excitation.eccentricity'],
+        sweep_start=values['excitation.sweep_start'],
+        sweep_stop=values['excitation.sweep_stop'],
+        sweep_steps=values['excitation.sweep_steps'],
+        sweep_dwell=values['excitation.sweep_dwell'])
 
 
-def check_oscillator(values):
+def check_oscillator(values, table=None):
     """
     Return why a full oscillator parameter set cannot run, or None.
 
@@ -235,18 +330,22 @@ def check_oscillator(values):
     values : dict
         Parameter name to value, holding at least OFFLINE_PARAMETERS' names, each value
         already passed by its spec.
+    table : ForceTable or None
+        The loaded table of excitation.table (load_excitation_table), for a table excitation.
 
     Returns
     -------
     str or None
-        Why the excitation cannot be built, or why one step overflows.
+        Why the excitation cannot be built (or its force overflows on this system), or
+        why one step overflows.
 
     """
+    system = system_from(values)
     try:
-        excitation_from(values)
+        # With the system, as a base excitation's force c dy/dt + k y depends on it.
+        excitation_from(values, table).fourier_terms(system)
     except ValueError as error:
         return f'excitation: {error}'
-    system = system_from(values)
     phi, gamma = discretize(system, 1.0 / values['rate'])
     if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):
         return (f'mass {system.mass!r}, stiffness {system.stiffness!r}, damping '

@@ -12,7 +12,12 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The diagnostics node: follows an oscillator's parameters and reports regime and stability."""
+"""
+The diagnostics node: follows oscillators' parameters and reports regime, stability, forced
+response and sampling.
+"""
+
+from functools import partial
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -26,44 +31,94 @@ from rclpy.qos import qos_profile_parameter_events
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 
+from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_NODE
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import REGIME_TOPIC
 from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
+from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.interface.parameters import system_from
 from sdof_ros.nodes.parameter_gate import ParameterGate
 from sdof_ros.nodes.runner import run_nodes
-from sdof_ros.physics.characteristics import ASYMPTOTICALLY_STABLE
-from sdof_ros.physics.characteristics import characterize
-from sdof_ros.physics.characteristics import key_values
-from sdof_ros.physics.characteristics import MARGINALLY_STABLE
+from sdof_ros.physics.assessment import assess
 from std_msgs.msg import String
 
 COEFFICIENTS = ('mass', 'stiffness', 'damping')
+# What is followed of a target: the coefficients, and for the forced response and the
+# sampling its rate and excitation (the specs say how to read each value).
+FOLLOWED = {spec.name: spec for spec in OSCILLATOR_PARAMETERS
+            if spec.name in COEFFICIENTS + ('rate',) or spec.name.startswith('excitation.')}
 PUBLISH_PERIOD = 1.0  # s, as diagnostic_updater publishes
 # Latched, so a subscriber that comes late still gets the current regime.
 REGIME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-_LEVELS = {ASYMPTOTICALLY_STABLE: DiagnosticStatus.OK, MARGINALLY_STABLE: DiagnosticStatus.WARN}
+
+def _value_from(name, message):
+    """Return a ParameterValue message's value for a followed parameter, or None if unusable."""
+    spec = FOLLOWED[name]
+    value = spec.coerce(parameter_value_to_python(message))
+    return value if spec.check(value) is None else None
 
 
-def _number_from(value):
-    """Return a ParameterValue message's number as a float, or None if it holds no number."""
-    number = parameter_value_to_python(value)
-    if isinstance(number, (int, float)) and not isinstance(number, bool):
-        return float(number)
-    return None
+def _namespace_of(node_name):
+    return node_name.rsplit('/', 1)[0] or '/'
+
+
+class Target:
+    """
+    One oscillator followed: its parameters as known, and what was last published of it.
+
+    Parameters
+    ----------
+    name : str
+        The node name (fully qualified once the handler has resolved it).
+    regime_publisher : rclpy.publisher.Publisher, optional
+        Where its latched regime goes.
+    values : dict, optional
+        Parameter values known from the start (a standalone node's own coefficients).
+
+    """
+
+    def __init__(self, name, regime_publisher=None, values=None):
+        self.name = name
+        self.regime_publisher = regime_publisher
+        self.values = dict(values or {})
+        self.assessment = None
+        self.last_regime = None
+        self.client = None
+        self.poll_timer = None
+        self.request_in_flight = False
+        self.updated_since_request = set()
+        self.changed_by_event = False
+
+    def known(self):
+        """Return whether mass, stiffness and damping are all known."""
+        return all(name in self.values for name in COEFFICIENTS)
+
+    def excitation(self):
+        """Return the target's Excitation, or None while it is not known or not usable."""
+        values = {spec.name: self.values.get(spec.name, spec.default)
+                  for spec in FOLLOWED.values()}
+        if values['excitation.type'] == 'table':
+            return None   # a tabulated force has no driving frequency
+        try:
+            return excitation_from(values)
+        except (ValueError, KeyError, TypeError):
+            return None
 
 
 class Diagnostics(Node):
     """
     Node sdof_diagnostics: publishes /diagnostics once a second and at once after a change.
 
-    With a target it reads mass, stiffness and damping from the target's GetParameters service
-    at start-up and then follows their changes on /parameter_events through rclpy's
-    ParameterEventHandler; with target_node empty it uses its own parameters of those names.
-    sdof/regime carries the regime, latched.
+    Each target's mass, stiffness, damping, rate and excitation are read from its
+    GetParameters service at start-up and then followed on /parameter_events through rclpy's
+    ParameterEventHandler. One DiagnosticStatus per target, in the order given: target_nodes
+    if set, else target_node; with both empty the node reports on its own mass, stiffness and
+    damping. Each target's regime goes, latched, to sdof/regime: with target_nodes in the
+    target's namespace, else in this node's.
 
     Parameters
     ----------
@@ -83,36 +138,49 @@ class Diagnostics(Node):
     def __init__(self, **kwargs):
         super().__init__(DIAGNOSTICS_NODE, **kwargs)
         self._gate = ParameterGate(self, DIAGNOSTICS_PARAMETERS, on_change=self._on_parameters)
-        target = self._gate.values['target_node']
+        values = self._gate.values
         self._diagnostics_publisher = self.create_publisher(
             DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        self._regime_publisher = self.create_publisher(String, REGIME_TOPIC, REGIME_QOS)
-        self._last_regime = None
-        self._characteristics = None
-        self._standalone = not target
-        if target:
-            self._coefficients = {}
-            self._updated_since_request = set()
-            self._changed_by_event = False
-            self._request_in_flight = False
+        names = list(values['target_nodes']) or ([values['target_node']]
+                                                  if values['target_node'] else [])
+        self._standalone = not names
+        self.targets = []
+        if self._standalone:
+            self.targets.append(Target(
+                self.get_fully_qualified_name(),
+                self.create_publisher(String, REGIME_TOPIC, REGIME_QOS),
+                {name: values[name] for name in COEFFICIENTS}))
+        else:
             self._parameter_events = ParameterEventHandler(
                 self, qos_profile=qos_profile_parameter_events)
-            handles = [self._parameter_events.add_parameter_callback(
-                name, target, self._on_coefficient_event) for name in COEFFICIENTS]
-            # The handler resolves a relative name in this node's namespace, as the
-            # GetParameters client below and every ROS name do.
-            self.target = handles[0].node_name
+            for name in names:
+                self.targets.append(self._follow(name, per_namespace=bool(
+                    values['target_nodes'])))
             # The handler calls the parameter callbacks of an event first and then the event
             # callbacks: updating once per event keeps an atomic change of several
-            # coefficients from being reported half applied.
+            # parameters from being reported half applied.
             self._parameter_events.add_parameter_event_callback(self._on_event_handled)
-            self._parameter_client = AsyncParameterClient(self, self.target)
-            self._poll_timer = self.create_timer(0.1, self._request_coefficients)
-        else:
-            self.target = self.get_fully_qualified_name()
-            self._coefficients = {name: self._gate.values[name] for name in COEFFICIENTS}
         self.create_timer(PUBLISH_PERIOD, self.publish)
         self._update()
+
+    @property
+    def target(self):
+        """Return the fully qualified name of the first (or only) target."""
+        return self.targets[0].name
+
+    def _follow(self, name, per_namespace):
+        target = Target(name)
+        handles = [self._parameter_events.add_parameter_callback(
+            parameter, name, partial(self._on_target_event, target)) for parameter in FOLLOWED]
+        # The handler resolves a relative name in this node's namespace, as the GetParameters
+        # client and every ROS name do.
+        target.name = handles[0].node_name
+        topic = (absolute(REGIME_TOPIC, _namespace_of(target.name)) if per_namespace
+                 else REGIME_TOPIC)
+        target.regime_publisher = self.create_publisher(String, topic, REGIME_QOS)
+        target.client = AsyncParameterClient(self, target.name)
+        target.poll_timer = self.create_timer(0.1, partial(self._request_parameters, target))
+        return target
 
     def destroy_node(self):
         """Destroy the parameter event handler's subscription, then the node."""
@@ -123,88 +191,102 @@ class Diagnostics(Node):
 
     def _on_parameters(self, changed):
         if self._standalone:
-            self._coefficients.update(
+            self.targets[0].values.update(
                 {name: changed[name] for name in COEFFICIENTS if name in changed})
         self._update()
 
-    def _request_coefficients(self):
+    def _request_parameters(self, target):
         # Polled rather than blocking in wait_for_services, so the executor stays free.
-        if self._request_in_flight or not self._parameter_client.services_are_ready():
+        if target.request_in_flight or not target.client.services_are_ready():
             return
-        self._request_in_flight = True
-        self._updated_since_request = set()
-        future = self._parameter_client.get_parameters(list(COEFFICIENTS))
-        future.add_done_callback(self._on_coefficients)
+        target.request_in_flight = True
+        target.updated_since_request = set()
+        future = target.client.get_parameters(list(FOLLOWED))
+        future.add_done_callback(partial(self._on_parameters_read, target))
 
-    def _on_coefficients(self, future):
-        self._request_in_flight = False
+    def _on_parameters_read(self, target, future):
+        target.request_in_flight = False
         response = future.result()
-        if response is None or len(response.values) != len(COEFFICIENTS):
+        if response is None or len(response.values) != len(FOLLOWED):
             return
-        for name, value in zip(COEFFICIENTS, response.values):
-            number = _number_from(value)
+        for name, message in zip(FOLLOWED, response.values):
+            value = _value_from(name, message)
             # A change seen on /parameter_events while the request was out is newer.
-            if number is not None and name not in self._updated_since_request:
-                self._coefficients[name] = number
-        if all(name in self._coefficients for name in COEFFICIENTS):
-            self._poll_timer.cancel()
+            if value is not None and name not in target.updated_since_request:
+                target.values[name] = value
+        if target.known():
+            target.poll_timer.cancel()
         self._update()
 
-    def _on_coefficient_event(self, parameter):
-        number = _number_from(parameter.value)
-        if number is not None:
-            self._coefficients[parameter.name] = number
-            self._updated_since_request.add(parameter.name)
-            self._changed_by_event = True
+    def _on_target_event(self, target, parameter):
+        value = _value_from(parameter.name, parameter.value)
+        if value is not None:
+            target.values[parameter.name] = value
+            target.updated_since_request.add(parameter.name)
+            target.changed_by_event = True
 
     def _on_event_handled(self, event):
-        if self._changed_by_event:
-            self._changed_by_event = False
+        changed = False
+        for target in self.targets:
+            changed |= target.changed_by_event
+            target.changed_by_event = False
+        if changed:
             self._update()
 
     def _update(self):
-        if all(name in self._coefficients for name in COEFFICIENTS):
+        values = self._gate.values
+        for target in self.targets:
+            if not target.known():
+                continue
             try:
-                system = system_from(self._coefficients)
+                system = system_from(target.values)
             except ValueError as error:
-                self.get_logger().warning(f'{self.target} has unusable coefficients: {error}')
-                return
-            self._characteristics = characterize(
-                system, self._gate.values['critical_damping_tolerance'])
+                self.get_logger().warning(f'{target.name} has unusable coefficients: {error}')
+                continue
+            target.assessment = assess(
+                system, target.excitation(), target.values.get('rate'),
+                values['critical_damping_tolerance'], values['resonance_warning'])
         self.publish()
 
-    def status(self):
+    def status(self, target=None):
         """
-        Return the DiagnosticStatus for the target as it stands.
+        Return the DiagnosticStatus of a target as it stands.
+
+        Parameters
+        ----------
+        target : Target, optional
+            One of self.targets; the first by default.
 
         Returns
         -------
         diagnostic_msgs.msg.DiagnosticStatus
             Named 'sdof: <target>' with the target as hardware_id: STALE until mass,
-            stiffness and damping are all known, then OK, WARN or ERROR by stability, with
-            the characteristics as key-value pairs.
+            stiffness and damping are all known, then the level, message and key-values of
+            sdof_ros.physics.assessment.assess.
 
         """
-        status = DiagnosticStatus(name=f'sdof: {self.target}', hardware_id=self.target)
-        ch = self._characteristics
-        if ch is None:
+        target = target or self.targets[0]
+        status = DiagnosticStatus(name=f'sdof: {target.name}', hardware_id=target.name)
+        found = target.assessment
+        if found is None:
             status.level = DiagnosticStatus.STALE
-            status.message = f'waiting for the parameters of {self.target}'
+            status.message = f'waiting for the parameters of {target.name}'
             return status
-        status.level = _LEVELS.get(ch.stability, DiagnosticStatus.ERROR)
-        status.message = ch.description
-        status.values = [KeyValue(key=key, value=value) for key, value in key_values(ch)]
+        status.level = bytes([found.level])
+        status.message = found.message
+        status.values = [KeyValue(key=key, value=value) for key, value in found.key_values]
         return status
 
     def publish(self):
-        """Publish /diagnostics now, and sdof/regime if the regime changed."""
-        array = DiagnosticArray(status=[self.status()])
+        """Publish /diagnostics now, and each target's sdof/regime if its regime changed."""
+        array = DiagnosticArray(status=[self.status(target) for target in self.targets])
         array.header.stamp = self.get_clock().now().to_msg()
         self._diagnostics_publisher.publish(array)
-        ch = self._characteristics
-        if ch is not None and ch.regime != self._last_regime:
-            self._last_regime = ch.regime
-            self._regime_publisher.publish(String(data=ch.regime))
+        for target in self.targets:
+            found = target.assessment
+            if found is not None and found.regime != target.last_regime:
+                target.last_regime = found.regime
+                target.regime_publisher.publish(String(data=found.regime))
 
 
 def main(args=None):

@@ -39,6 +39,7 @@ from sdof_ros.interface.names import RESET_SERVICE
 from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.parameters import check_oscillator
 from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import load_excitation_table
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.interface.parameters import system_from
 from sdof_ros.nodes.parameter_gate import ParameterGate
@@ -46,6 +47,7 @@ from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.nodes.state_message import StateSerializer
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
+from sdof_ros.physics.force_table import ForceTableError
 from sdof_ros.physics.integrator import ExactIntegrator
 from sdof_ros.realtime.clock import SimulationClock
 from sdof_ros.realtime.force_hold import ExternalForce
@@ -61,6 +63,8 @@ TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
 # Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
 # thread must not wait that long behind an executor callback at its deadline.
 SWITCH_INTERVAL = 1e-4  # s
+# What _check leaves for the change it accepted when that change reads no table.
+_KEEP_TABLE = object()
 
 
 class Oscillator(Node):
@@ -92,15 +96,21 @@ class Oscillator(Node):
         super().__init__(OSCILLATOR_NODE, **kwargs)
         self._lock = threading.Lock()
         self._pending_model = None
+        # The force table of excitation.table, read once per set of that parameter, so that
+        # rebuilding the excitation (a change of amplitude, say) never reads the file again.
+        self._table = None
+        self._pending_table = _KEEP_TABLE
         self._gate = ParameterGate(self, OSCILLATOR_PARAMETERS, check_all=self._check,
                                    on_change=self._on_parameters)
+        self._take_pending_table()
         values = self._gate.values
         self._topic_force = 0.0  # the held sdof/force value in effect at the current stamp
         self._external_force = ExternalForce(values['force_limit'], values['force_timeout'])
         self._reset_pending = False
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
-                                           values['initial_velocity'], excitation_from(values))
+                                           values['initial_velocity'],
+                                           excitation_from(values, self._table))
         # With /clock published the simulation owns time and starts it at 0, as Gazebo does.
         start_ns = 0 if values['publish_clock'] else self.get_clock().now().nanoseconds
         self._sim_clock = SimulationClock(start_ns, values['rate'])
@@ -156,19 +166,40 @@ class Oscillator(Node):
             self._previous_switch_interval = None
 
     def _check(self, values, names):
-        # A model file being set is read and reduced here, so that a bad one is rejected
-        # before anything changes, and its coefficients are checked like any other.
+        # A model file or force table being set is read here, so that a bad one is rejected
+        # before anything changes, and what it gives is checked like any other value. Only an
+        # accepted change leaves them pending, for _on_parameters to apply.
+        self._pending_model = None
+        self._pending_table = _KEEP_TABLE
+        model = None
         if 'model_file' in names and values['model_file']:
             try:
                 model = load_model(resolve_model_path(values['model_file']))
             except ModelError as error:
                 return str(error)
-            reason = check_oscillator({**values, 'mass': model.mass,
-                                       'stiffness': model.stiffness, 'damping': model.damping})
-            if reason is None:
-                self._pending_model = model
-            return reason
-        return check_oscillator(values)
+            values = {**values, 'mass': model.mass, 'stiffness': model.stiffness,
+                      'damping': model.damping}
+        table = self._table
+        # Read again when the path is set, and when the type becomes table, so that switching
+        # to a table excitation picks up an edited file.
+        read_table = 'excitation.table' in names or (
+            'excitation.type' in names and values['excitation.type'] == 'table')
+        if read_table:
+            try:
+                table = load_excitation_table(values['excitation.table'])
+            except ForceTableError as error:
+                return str(error)
+        reason = check_oscillator(values, table)
+        if reason is None:
+            self._pending_model = model
+            if read_table:
+                self._pending_table = table
+        return reason
+
+    def _take_pending_table(self):
+        table, self._pending_table = self._pending_table, _KEEP_TABLE
+        if table is not _KEEP_TABLE:
+            self._table = table
 
     def _apply_model(self):
         # Through set_parameters, so /parameter_events tells the diagnostics node as well.
@@ -221,6 +252,8 @@ class Oscillator(Node):
         return response
 
     def _on_parameters(self, changed):
+        # The table first: applying a model checks the parameters again, against it.
+        self._take_pending_table()
         if self._pending_model is not None and 'model_file' in changed:
             self._apply_model()
         values = self._gate.values
@@ -228,10 +261,11 @@ class Oscillator(Node):
             if 'joint_name' in changed:
                 self._state_serializer = StateSerializer(values['joint_name'])
             if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
+                # Also the force of a base excitation, c dy/dt + k y, follows k and c here.
                 self._integrator.set_system(system_from(values), 1.0 / values['rate'])
                 self._overflow_reported = False
             if any(name.startswith('excitation.') for name in changed):
-                self._integrator.set_excitation(excitation_from(values))
+                self._integrator.set_excitation(excitation_from(values, self._table))
             if 'rate' in changed:
                 self._sim_clock.set_rate(values['rate'])
             if changed.keys() & {'rate', 'real_time_factor'}:

@@ -17,7 +17,8 @@ The physics of the equivalent SDOF model, in numpy and scipy (no rclpy).
 
 An :class:`SdofSystem` (m q'' + c q' + k q = f) comes from coefficients or from a model file
 reduced by energy matching (:func:`load_model`); :class:`ExactIntegrator` steps it exactly
-under an :class:`Excitation`; :func:`characterize` gives its regime, stability and modal
+under an :class:`Excitation` (a tabulated force comes from :func:`load_force_table` as a
+:class:`ForceTable`); :func:`characterize` gives its regime, stability and modal
 quantities; :func:`exact_response` runs it offline.
 
 The names below are the public API; each module's ``__all__`` lists the rest of what it
@@ -41,6 +42,9 @@ from sdof_ros.physics.equivalent import reduce_model
 from sdof_ros.physics.excitation import Excitation
 from sdof_ros.physics.excitation import EXCITATION_TYPES
 from sdof_ros.physics.excitation import WAVEFORMS
+from sdof_ros.physics.force_table import ForceTable
+from sdof_ros.physics.force_table import ForceTableError
+from sdof_ros.physics.force_table import load_force_table
 from sdof_ros.physics.integrator import discretize
 from sdof_ros.physics.integrator import ExactIntegrator
 from sdof_ros.physics.offline import exact_response
@@ -49,6 +53,7 @@ from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
     'Characteristics', 'characterize', 'Contribution', 'discretize', 'EquivalentModel',
-    'exact_response', 'ExactIntegrator', 'Excitation', 'EXCITATION_TYPES', 'load_model',
-    'ModelError', 'reduce_model', 'RESPONSE_COLUMNS', 'SdofSystem', 'WAVEFORMS',
+    'exact_response', 'ExactIntegrator', 'Excitation', 'EXCITATION_TYPES', 'ForceTable',
+    'ForceTableError', 'load_force_table', 'load_model', 'ModelError', 'reduce_model',
+    'RESPONSE_COLUMNS', 'SdofSystem', 'WAVEFORMS',
 ]

@@ -23,6 +23,8 @@ from sdof_ros.physics.excitation import NO_EXCITATION
 
 __all__ = ['discretize', 'ExactIntegrator']
 
+_EPSILON = float(np.finfo(float).eps)
+
 
 def discretize(system, dt):
     """
@@ -85,21 +87,103 @@ def _zoh(state_matrix, input_vector, tau):
     return transition[:n, :n], transition[:n, n]
 
 
+class _Exosystem:
+    """
+    One configuration of the augmented plant + exosystem, with its transitions.
+
+    The state is z = (q, v, w): w holds a cosine and a sine per harmonic (rate n * rate) and,
+    for a table, the force value and slope of the segment in effect (value' = slope,
+    slope' = 0). The force on the mass is output . w + the constant + the held force u.
+    """
+
+    # Pieces of a split step, by length: a table sampled at a fixed spacing off the step grid
+    # splits steps into the same lengths over and over, so each costs its exponentials once.
+    MAX_PIECES = 256
+
+    def __init__(self, system, terms, rate, ramp, constant, dt, track_energy):
+        size = 2 + 2 * len(terms) + (2 if ramp else 0)
+        matrix = np.zeros((size, size))
+        matrix[:2, :2] = system.state_matrix()
+        output = np.zeros(size)
+        for index, (harmonic, cosine, sine) in enumerate(terms):
+            c, s = 2 + 2 * index, 3 + 2 * index
+            omega = harmonic * rate
+            matrix[c, s], matrix[s, c] = -omega, omega   # d cos/dt = -w sin, d sin/dt = w cos
+            output[c], output[s] = cosine, sine
+        if ramp:
+            matrix[size - 2, size - 1] = 1.0   # the value grows at the slope
+            output[size - 2] = 1.0
+        matrix[1, :] += output / system.mass          # the force drives the acceleration
+        input_vector = np.zeros(size)
+        input_vector[1] = 1.0 / system.mass
+        self.system = system
+        self.matrix, self.input_vector, self.output = matrix, input_vector, output[2:]
+        self.harmonics = [harmonic for harmonic, _, _ in terms]
+        self.rate, self.ramp, self.constant = rate, ramp, constant
+        self.track_energy = track_energy
+        self.full = self._transition(dt)
+        self.pieces = {}
+
+    @property
+    def size(self):
+        """Return the number of exosystem states."""
+        return self.matrix.shape[0] - 2
+
+    def piece(self, tau):
+        """Return (phi, gamma, energy forms or None) over tau seconds, cached by tau."""
+        found = self.pieces.get(tau)
+        if found is None:
+            if len(self.pieces) >= self.MAX_PIECES:
+                self.pieces.clear()
+            found = self.pieces[tau] = self._transition(tau)
+        return found
+
+    def _transition(self, tau):
+        phi, gamma = _zoh(self.matrix, self.input_vector, tau)
+        return phi, gamma, self._energy_matrices(tau) if self.track_energy else None
+
+    def _energy_matrices(self, tau):
+        """Return the quadratic forms of (state, u) giving dissipation and work over tau."""
+        size = self.matrix.shape[0]
+        with_input = np.zeros((size + 1, size + 1))   # u is a constant state over the step
+        with_input[:size, :size] = self.matrix
+        with_input[:size, size] = self.input_vector
+        velocity = np.zeros(size + 1)
+        velocity[1] = 1.0
+        force = np.concatenate(([0.0, 0.0], self.output, [1.0]))   # f = H w + u
+        dissipation = self.system.damping * np.outer(velocity, velocity)
+        power = 0.5 * (np.outer(force, velocity) + np.outer(velocity, force))
+        return (_quadratic_integral(with_input, dissipation, tau),
+                _quadratic_integral(with_input, power, tau))
+
+
 class ExactIntegrator:
     """
     Advance (q, dq/dt) exactly, driven by a built-in excitation and a held external force.
 
-    The excitation's harmonics are states w of a linear exosystem (a cosine and a sine per
-    harmonic), augmented to the plant, so one matrix exponential per step advances both with
-    no discretisation error at any frequency. The external force passed to step() is held over
-    the step (zero-order hold). An event inside a step (the excitation switching on at its
-    start_time, or an impulse) splits the step at the event's instant.
+    The excitation's continuous part is the output of a linear exosystem augmented to the
+    plant: a cosine and a sine per harmonic, or for a table the value and slope of the
+    segment in effect (a first-order hold). One matrix exponential per step advances both
+    with no discretisation error at any frequency. The external force passed to step() is
+    held over the step (zero-order hold).
+
+    Events split the step at their instants: the excitation switching on at its start_time,
+    an impulse, a sample of a table (where the slope changes) and a switch of a sweep (where
+    the rate changes; each dwell's transition is built once). At every event the exosystem is
+    set again from the excitation's closed form, so no rounding accumulates from one event to
+    the next, and any number of events in one step is exact. A step without events is a few
+    multiplications with the cached one-step transition; a piece of a split step costs one
+    matrix exponential (three with track_energy; tens of microseconds each, more on a loaded
+    machine) the first time its length occurs. Piece lengths are rounded to a power of two of 4 to 8 ulps of the
+    clock, below the rounding of the event instants themselves, so a table sampled on the step
+    grid costs no exponential at all, one sampled at a fixed spacing off it a few per doubling
+    of the time, and only irregular samples one per piece.
 
     Time is the excitation's clock, k * dt from the last reset (rebased when dt changes), never
     a running sum.
 
-    With track_energy, the energy dissipated by the damper and the work done by the external
-    forces are integrated exactly too: over a step both are quadratic forms of the state and the
+    With track_energy, the energy dissipated by the damper and the work done by the forces
+    are integrated exactly too: over a step both are quadratic forms of the state and the
     held force, whose matrices come from one more matrix exponential (Van Loan).
 
     Parameters
@@ -120,16 +204,19 @@ class ExactIntegrator:
     Attributes
     ----------
     dissipated_energy : float
-        Energy dissipated by the damper since the last reset, in J; kept at 0 without
-        track_energy.
+        Energy dissipated by the damper since the last reset, the integral of c (dq/dt)^2, in
+        J; kept at 0 without track_energy.
     input_work : float
-        Work done by the excitation, the held forces and the impulses since the last reset, in
-        J; without track_energy only the impulses' work is counted.
+        Work done by the excitation, the held forces and the impulses since the last reset,
+        the integral of f dq/dt, in J; without track_energy only the impulses' work is
+        counted. For a base excitation f is the equivalent force c dy/dt + k y on the
+        absolute q, so kinetic + potential (1/2 k q^2) + dissipated - input_work still stays
+        the initial energy, with the damper's c (dq/dt)^2 rather than c (dq/dt - dy/dt)^2.
 
     Raises
     ------
     ValueError
-        If dt is not > 0.
+        If dt is not > 0, or a base excitation's force overflows for the system.
 
     Examples
     --------
@@ -144,6 +231,9 @@ class ExactIntegrator:
     True
 
     """
+
+    # Sweep dwells kept built; a reset replays them, a long sweep visits each once.
+    MAX_CONFIGURATIONS = 64
 
     def __init__(self, system, dt, position=0.0, velocity=0.0, excitation=NO_EXCITATION,
                  track_energy=False):
@@ -196,6 +286,8 @@ class ExactIntegrator:
         """
         Change the system or the step; position, velocity and time are kept.
 
+        A base excitation's force, c dy/dt + k y, follows the new system from now on.
+
         Parameters
         ----------
         system : SdofSystem
@@ -206,7 +298,7 @@ class ExactIntegrator:
         Raises
         ------
         ValueError
-            If dt is not > 0.
+            If dt is not > 0, or a base excitation's force overflows for the system.
 
         """
         if dt is not None and dt != self._dt:
@@ -226,7 +318,13 @@ class ExactIntegrator:
         ----------
         excitation : Excitation
             The new built-in excitation, on the current clock: one already past its
-            start_time takes effect at once, at the phase it has now.
+            start_time takes effect at once, at the phase (table segment, sweep dwell) it
+            has now.
+
+        Raises
+        ------
+        ValueError
+            If a base excitation's force overflows for the system.
 
         """
         self._excitation = excitation
@@ -277,14 +375,19 @@ class ExactIntegrator:
         Returns
         -------
         float
-            N (N*m), impulses excluded; zero before the excitation's start_time.
+            N (N*m), impulses excluded; zero before the excitation's start_time. For a base
+            excitation the equivalent force c dy/dt + k y; for a table its closed form
+            (Excitation.force), which at the last sample of a table that does not repeat is
+            still that sample's value.
 
         """
         if not self._started:
             return 0.0
+        if self._excitation.kind == 'table':
+            return self._excitation.force(self.time)
         if self._w.size:
-            return float(self._output_w @ self._w) + self._excitation.constant
-        return self._excitation.constant
+            return float(self._exo.output @ self._w) + self._exo.constant
+        return self._exo.constant
 
     def step(self, force=0.0):
         """
@@ -314,9 +417,9 @@ class ExactIntegrator:
     def _full_step(self, force):
         # No event can fall inside this step: the common case, kept short.
         if self._track_energy:
-            self._account(self._energy_forms, force)
+            self._account(self._exo.full[2], force)
         q, v = self._q, self._v
-        u = force + self._constant if self._started else force
+        u = force + self._exo.constant if self._started else force
         q_next = self._p00 * q + self._p01 * v + self._g0 * u
         v_next = self._p10 * q + self._p11 * v + self._g1 * u
         w = self._w
@@ -330,29 +433,31 @@ class ExactIntegrator:
     def _split_step(self, start, end, force):
         excitation = self._excitation
         impulses = set(excitation.impulse_times(start, end))
-        events = set(impulses)
-        if not self._started and excitation.kind != 'none' and (
-                start < excitation.start_time <= end):
-            events.add(excitation.start_time)
+        # Piece lengths are rounded to a power of two of 4 to 8 ulps of the clock, no more than
+        # the rounding of the event instants themselves: then the pieces between samples at a
+        # fixed spacing share a few lengths, whose transitions are cached.
+        quantum = 2.0 ** math.frexp(4.0 * _EPSILON * max(
+            abs(start), abs(end), abs(excitation.start_time), self._dt))[1]
         cursor = start
-        for instant in sorted(events):
-            self._advance(instant - cursor, force)
+        for instant in excitation.event_times(start, end):
+            self._advance(instant - cursor, force, quantum)
             cursor = instant
-            if not self._started and instant == excitation.start_time:
-                self._switch_exosystem(instant)
+            self._switch_exosystem(instant)
             if instant in impulses:
                 self.apply_impulse(excitation.impulse)
-        self._advance(end - cursor, force)
+        self._advance(end - cursor, force, quantum)
         self._next_event = excitation.next_event_after(end)
 
-    def _advance(self, tau, force):
-        """Advance part of a step, tau seconds, through the full augmented transition."""
+    def _advance(self, tau, force, quantum):
+        """Advance part of a step, tau seconds (rounded to the quantum), exactly."""
+        tau = round(tau / quantum) * quantum
         if tau <= 0.0:
-            return
+            return   # two events at one instant, up to rounding
+        exo = self._exo
+        phi, gamma, forms = exo.full if abs(tau - self._dt) <= quantum else exo.piece(tau)
         if self._track_energy:
-            self._account(self._energy_matrices(tau), force)
-        phi, gamma = _zoh(self._matrix, self._input_vector, tau)
-        u = force + self._constant if self._started else force
+            self._account(forms, force)
+        u = force + exo.constant if self._started else force
         z = phi @ self._augmented_state() + gamma * u
         self._q, self._v, self._w = float(z[0]), float(z[1]), z[2:]
 
@@ -360,63 +465,60 @@ class ExactIntegrator:
         return np.concatenate(([self._q, self._v], self._w))
 
     def _build(self):
-        """Build the augmented exosystem matrices and their one-step transition."""
-        system, excitation = self._system, self._excitation
-        terms = excitation.fourier_terms()
-        size = 2 + 2 * len(terms)
-        matrix = np.zeros((size, size))
-        matrix[:2, :2] = system.state_matrix()
-        output = np.zeros(size)
-        for index, (harmonic, cosine, sine) in enumerate(terms):
-            c, s = 2 + 2 * index, 3 + 2 * index
-            rate = harmonic * excitation.angular_frequency
-            matrix[c, s], matrix[s, c] = -rate, rate   # d cos/dt = -w sin, d sin/dt = w cos
-            output[c], output[s] = cosine, sine
-        matrix[1, :] += output / system.mass           # the force drives the acceleration
-        input_vector = np.zeros(size)
-        input_vector[1] = 1.0 / system.mass
-        self._matrix, self._input_vector = matrix, input_vector
-        self._output_w = output[2:]
-        self._terms = terms
-        self._constant = excitation.constant
-        phi, gamma = _zoh(matrix, input_vector, self._dt)
+        """Forget the built transitions and set the exosystem at the current time."""
+        self._configurations = {}
+        self._configuration = self._exo = None
+        self._switch_exosystem(self.time)
+        self._next_event = self._excitation.next_event_after(self.time)
+
+    def _configure(self, key):
+        """Use the exosystem of a configuration (a sweep's dwell), building it once."""
+        exo = self._configurations.get(key)
+        if exo is None:
+            excitation = self._excitation
+            rate = excitation.angular_frequency
+            if excitation.kind == 'sweep':
+                frequencies = excitation.sweep_frequencies()
+                terms = excitation.fourier_terms() if key < len(frequencies) else []
+                rate = 2.0 * math.pi * frequencies[key] if terms else 0.0
+            else:
+                terms = excitation.fourier_terms(self._system)
+            exo = _Exosystem(self._system, terms, rate, excitation.kind == 'table',
+                             excitation.constant, self._dt, self._track_energy)
+            if len(self._configurations) >= self.MAX_CONFIGURATIONS:
+                self._configurations.clear()
+            self._configurations[key] = exo
+        self._configuration, self._exo = key, exo
+        phi, gamma = exo.full[0], exo.full[1]
         (self._p00, self._p01), (self._p10, self._p11) = phi[:2, :2].tolist()
         self._g0, self._g1 = gamma[:2].tolist()
         self._phi_xw, self._phi_ww = phi[:2, 2:], phi[2:, 2:]
-        if self._track_energy:
-            self._energy_forms = self._energy_matrices(self._dt)
-        self._switch_exosystem(self.time)
-        self._next_event = excitation.next_event_after(self.time)
-
-    def _energy_matrices(self, tau):
-        """Return the quadratic forms of (state, u) giving dissipation and work over tau."""
-        size = self._matrix.shape[0]
-        with_input = np.zeros((size + 1, size + 1))   # u is a constant state over the step
-        with_input[:size, :size] = self._matrix
-        with_input[:size, size] = self._input_vector
-        velocity = np.zeros(size + 1)
-        velocity[1] = 1.0
-        force = np.concatenate(([0.0, 0.0], self._output_w, [1.0]))   # f = H w + u
-        dissipation = self._system.damping * np.outer(velocity, velocity)
-        power = 0.5 * (np.outer(force, velocity) + np.outer(velocity, force))
-        return (_quadratic_integral(with_input, dissipation, tau),
-                _quadratic_integral(with_input, power, tau))
 
     def _account(self, forms, force):
-        u = force + self._constant if self._started else force
+        u = force + self._exo.constant if self._started else force
         z = np.append(self._augmented_state(), u)
         dissipation, work = forms
         self.dissipated_energy += float(z @ dissipation @ z)
         self.input_work += float(z @ work @ z)
 
     def _switch_exosystem(self, t):
-        """Set the exosystem states to their closed form at time t (zero before the start)."""
+        """Set the exosystem to its closed form at time t (zero before the start)."""
         excitation = self._excitation
         self._started = excitation.kind != 'none' and t >= excitation.start_time
-        theta = excitation.angular_frequency * (t - excitation.start_time) + excitation.phase
-        w = np.zeros(2 * len(self._terms))
+        key = None
+        reference = excitation.start_time
+        if excitation.kind == 'sweep':
+            key = min(max(excitation.sweep_dwell_at(t), 0), excitation.sweep_steps)
+            reference = excitation.start_time + key * excitation.sweep_dwell   # its switch
+        if self._exo is None or key != self._configuration:
+            self._configure(key)
+        exo = self._exo
+        w = np.zeros(exo.size)
         if self._started:
-            for index, (harmonic, _, _) in enumerate(self._terms):
+            theta = exo.rate * (t - reference) + excitation.phase
+            for index, harmonic in enumerate(exo.harmonics):
                 w[2 * index] = math.cos(harmonic * theta)
                 w[2 * index + 1] = math.sin(harmonic * theta)
+            if exo.ramp:
+                w[-2:] = excitation.table_hold(t)
         self._w = w

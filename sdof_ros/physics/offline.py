@@ -49,10 +49,11 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
     -------
     ndarray, shape (steps + 1, len(RESPONSE_COLUMNS))
         Columns (RESPONSE_COLUMNS): time (s), position (m or rad), velocity (m/s or rad/s),
-        acceleration (m/s^2 or rad/s^2), the excitation force at t_k (N or N*m), kinetic and
-        potential energy, energy dissipated by the damper and work done by the force since
-        t = 0 (J). Kinetic + potential + dissipated - input_work stays equal to the initial
-        energy.
+        acceleration (m/s^2 or rad/s^2), the excitation force at t_k (N or N*m; for a base
+        excitation the equivalent force c dy/dt + k y), kinetic and potential energy, energy
+        dissipated by the damper and work done by the force since t = 0 (J). Kinetic +
+        potential + dissipated - input_work stays equal to the initial energy (see
+        ExactIntegrator for what they mean under base motion).
 
     Raises
     ------

@@ -16,7 +16,7 @@
 The analyze executable: natural frequency, damping and regime back out of a recorded bag.
 
     ros2 run sdof_ros analyze BAG [--topic /sdof/state] [--joint NAME] [--plot out.png]
-        [--json] [--csv out.csv]
+        [--json] [--csv out.csv] [--frf]
 """
 
 import argparse
@@ -25,6 +25,7 @@ import sys
 
 from sdof_ros.analysis.bag import read_recording
 from sdof_ros.analysis.bag import RecordingError
+from sdof_ros.analysis.frf import resonance
 from sdof_ros.analysis.identification import DEFAULT_DAMPING_TOLERANCE
 from sdof_ros.analysis.identification import IdentificationError
 from sdof_ros.analysis.report import analyze
@@ -51,6 +52,9 @@ def parser():
     p.add_argument('--plot', metavar='PNG', help='write the four-panel figure here')
     p.add_argument('--json', action='store_true', help='print one JSON object, not a table')
     p.add_argument('--csv', metavar='CSV', help='export the samples (- for standard output)')
+    p.add_argument('--frf', action='store_true',
+                   help='also measure the frequency response at each dwell of a stepped-sine '
+                        'sweep (or harmonic excitation) found in the recorded effort')
     p.add_argument('--tolerance', type=float, default=DEFAULT_MISMATCH_TOLERANCE,
                    help='relative difference from the recorded model that counts as a '
                         'mismatch (default %(default)g)')
@@ -165,7 +169,49 @@ def table(report):
     if diagnostics.model_changes:
         lines.append(f'note: the model changed {diagnostics.model_changes} times during '
                      'the recording; compared with the last')
+    if report.frf is not None:
+        lines += [''] + frf_table(report)
     return '\n'.join(lines)
+
+
+def frf_table(report):
+    """
+    Return the lines of the measured frequency response, a row per dwell.
+
+    Parameters
+    ----------
+    report : AnalysisReport
+        What analyze() found, with its frf.
+
+    Returns
+    -------
+    list of str
+        A title, the rows (frequency, magnitude and phase, measured and modelled), and the
+        largest measured magnitude beside the model's resonance.
+
+    """
+    model = report.diagnostics.model
+    rows = [('frequency (Hz)', 'magnitude', 'phase (rad)', 'model magnitude',
+             'model phase (rad)')]
+    for point in report.frf:
+        rows.append((f'{point.frequency_hz:.6g}', f'{point.magnitude:.6g}',
+                     f'{point.phase:.6g}',
+                     '-' if point.model_magnitude is None else f'{point.model_magnitude:.6g}',
+                     '-' if point.model_phase is None else f'{point.model_phase:.6g}'))
+    widths = [max(len(row[i]) for row in rows) for i in range(5)]
+    lines = [f'frequency response at the {len(report.frf)} dwells of the effort: magnitude q '
+             'per unit force (m/N or rad/(N*m)),', 'phase the lag of q behind the force']
+    lines += ['  '.join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip()
+              for row in rows]
+    peak = max(report.frf, key=lambda point: point.magnitude)
+    text = f'largest measured magnitude {peak.magnitude:.6g} at {peak.frequency_hz:.6g} Hz'
+    peaked = (resonance(model.mass, model.stiffness, model.damping)
+              if model is not None and None not in (model.mass, model.stiffness, model.damping)
+              else None)
+    if peaked is not None:
+        text += f'; the model peaks at {peaked[0]:.6g} Hz with {peaked[1]:.6g}'
+    lines.append(text)
+    return lines
 
 
 def write_csv(analysis, stream):
@@ -187,7 +233,8 @@ def main(argv=None):
     try:
         recording = read_recording(options.bag, options.topic, options.joint,
                                    progress=None if options.quiet else Progress())
-        analysis = analyze(recording, options.tolerance, options.damping_tolerance)
+        analysis = analyze(recording, options.tolerance, options.damping_tolerance,
+                           frequency_response=options.frf)
     except (RecordingError, IdentificationError) as error:
         print(f'error: {error}', file=sys.stderr)
         return EXIT_ERROR

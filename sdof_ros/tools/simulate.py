@@ -18,11 +18,13 @@ The simulate executable: run a model offline and write CSV or a rosbag2 (mcap).
     ros2 run sdof_ros simulate lever.yaml --duration 10 --rate 1000 --output lever_bag
     ros2 run sdof_ros simulate --mass 1 --stiffness 100 --excitation harmonic --amplitude 2
         --frequency 1.5 --duration 20 --output response.csv
+    ros2 run sdof_ros simulate --excitation table --table triangle_pulse.csv --amplitude 50
+        --duration 5 --output pulse.csv
 
 Every oscillator parameter that means something offline is an option, with the node's default
 and rule (they come from the same table); a model file wins over --mass, --stiffness and
---damping, as the node's model_file does. A bag is written as a rosbag2 directory with mcap
-storage.
+--damping, as the node's model_file does, and a force table (--table) is found as the node's
+excitation.table is. A bag is written as a rosbag2 directory with mcap storage.
 """
 
 import argparse
@@ -39,6 +41,7 @@ from sdof_ros.interface.parameter_spec import validate
 from sdof_ros.interface.parameters import check_oscillator
 from sdof_ros.interface.parameters import command_line_options
 from sdof_ros.interface.parameters import excitation_from
+from sdof_ros.interface.parameters import load_excitation_table
 from sdof_ros.interface.parameters import OFFLINE_PARAMETERS
 from sdof_ros.interface.parameters import system_from
 from sdof_ros.physics.equivalent import load_model
@@ -88,7 +91,7 @@ def parser():
     return p
 
 
-def parameter_values(options, model=None):
+def parameter_values(options, model=None, table=None):
     """
     Return the oscillator parameter set the parsed options give, checked as the node does.
 
@@ -98,6 +101,8 @@ def parameter_values(options, model=None):
         From parser().
     model : EquivalentModel, optional
         A reduced model file, whose mass, stiffness and damping replace the options'.
+    table : ForceTable, optional
+        The force table the excitation.table option names, already loaded.
 
     Returns
     -------
@@ -117,7 +122,7 @@ def parameter_values(options, model=None):
         values.update(mass=model.mass, stiffness=model.stiffness, damping=model.damping)
         reason = validate(OFFLINE_PARAMETERS, values)
     if reason is None:
-        reason = check_oscillator(values)
+        reason = check_oscillator(values, table)
     if reason is not None:
         raise ValueError(reason)
     return values
@@ -200,7 +205,9 @@ def main(argv=None):
     options = parser().parse_args(sys.argv[1:] if argv is None else argv)
     try:
         model = load_model(resolve_model_path(options.model)) if options.model else None
-        values = parameter_values(options, model)
+        # ForceTableError is a ValueError: `error: <file>: <reason>`.
+        table = load_excitation_table(vars(options)['excitation.table'])
+        values = parameter_values(options, model, table)
         if not (options.duration > 0.0 and math.isfinite(options.duration)):
             raise ValueError('--duration must be finite and > 0 s')
     except (ModelError, ValueError) as error:
@@ -212,7 +219,7 @@ def main(argv=None):
     try:
         rows = exact_response(system_from(values), 1.0 / rate, steps,
                               values['initial_position'], values['initial_velocity'],
-                              excitation_from(values))
+                              excitation_from(values, table))
     except MemoryError:
         print(f'error: {steps + 1} rows (--duration x --rate) do not fit in memory',
               file=sys.stderr)
