@@ -41,6 +41,7 @@ from sdof_ros.physics.characteristics import MASS_DEPENDENT_FIELDS
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 BIN = Path(sys.executable).parent
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -468,13 +469,17 @@ def test_frf_of_a_record_without_a_sweep_is_an_error(simulated_bag):
 
 def test_a_recorded_sweep_of_the_node_beside_its_model(tmp_path):
     # The live node, its /diagnostics giving the model: three dwells of 3 s around resonance,
-    # from 16 s on, so that the recorder, which joins a second or two of wall time after the
-    # node starts, has them all.
+    # from 2 s after a reset made once the recorder hears the node, so that the recording
+    # holds them all however late the recorder joined.
+    def reset(probe):
+        assert probe.call(Trigger, '/sdof/reset', Trigger.Request()).success
+
     bag = record(tmp_path, 'mcap', UNDERDAMPED + [
         '-p', 'excitation.type:=sweep', '-p', 'excitation.amplitude:=1.0',
-        '-p', 'excitation.start_time:=16.0', '-p', 'excitation.sweep_start:=1.3',
+        '-p', 'excitation.start_time:=2.0', '-p', 'excitation.sweep_start:=1.3',
         '-p', 'excitation.sweep_stop:=1.9', '-p', 'excitation.sweep_steps:=3',
-        '-p', 'excitation.sweep_dwell:=3.0'], messages=2600, real_time_factor=6.0)
+        '-p', 'excitation.sweep_dwell:=3.0'], messages=1500, real_time_factor=6.0,
+        during=reset)
     points = report_of(bag, '--frf')['frf']
     assert [p['frequency_hz'] for p in points] == pytest.approx(
         np.geomspace(1.3, 1.9, 3), rel=1e-9)

@@ -18,8 +18,12 @@ import math
 from pathlib import Path
 import re
 
+from sdof_ros.analysis.live import INSUFFICIENT_MOTION
+from sdof_ros.analysis.live import Observation
+from sdof_ros.analysis.live import observed_assessment
 from sdof_ros.physics.assessment import assess
 from sdof_ros.physics.assessment import LEVEL_RULES
+from sdof_ros.physics.characteristics import characterize
 from sdof_ros.physics.excitation import Excitation
 from sdof_ros.physics.system import SdofSystem
 
@@ -47,7 +51,13 @@ def test_every_published_key_is_in_the_readme_table_and_nothing_else():
     published = set()
     for system, excitation in ((SdofSystem(1.0, 100.0, 1.0), Excitation(
             'harmonic', amplitude=1.0, frequency=2.0)), (SdofSystem(1.0, -1.0, -1.0), None)):
-        published |= {key for key, _ in assess(system, excitation, 100.0).key_values}
+        found = assess(system, excitation, 100.0)
+        published |= {key for key, _ in found.key_values}
+        # What a node following a state stream adds, seen or not.
+        for observation in (Observation(regime=INSUFFICIENT_MOTION, samples=0), Observation(
+                regime='underdamped', samples=100, natural_frequency=10.0, damping_ratio=0.05,
+                characteristics=characterize(system))):
+            published |= {key for key, _ in observed_assessment(found, observation).key_values}
     assert documented == published
 
 

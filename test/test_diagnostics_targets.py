@@ -114,7 +114,7 @@ def test_driving_an_undamped_system_at_its_natural_frequency_is_an_error(launch,
     (1.5, DiagnosticStatus.ERROR, 'aliases'),
 ])
 def test_the_sampling_levels_on_each_side_of_the_thresholds(launch, probe, rate_hz, level,
-                                                           words):
+                                                            words):
     # omega_d = 2 pi rad/s (1 Hz): k = (2 pi)^2 / (1 - zeta^2) with zeta = 0.05.
     zeta = 0.05
     stiffness = (2 * math.pi) ** 2 / (1 - zeta ** 2)

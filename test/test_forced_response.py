@@ -72,7 +72,8 @@ def test_far_below_and_far_above_resonance():
     assert slow.magnification_factor == pytest.approx(1.0, rel=1e-6)
     assert slow.phase_lag == pytest.approx(2 * 0.05 * 1e-4, rel=1e-6)
     assert fast.magnification_factor == pytest.approx(1.0 / (1e3) ** 2, rel=1e-5)
-    assert fast.phase_lag == pytest.approx(math.pi - math.atan(2 * 0.05 * 1e3 / (1e6 - 1)), rel=1e-12)
+    assert fast.phase_lag == pytest.approx(math.pi - math.atan(2 * 0.05 * 1e3 / (1e6 - 1)),
+                                           rel=1e-12)
 
 
 def test_the_steady_amplitude_is_what_the_exact_integration_settles_to():

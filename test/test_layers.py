@@ -122,6 +122,9 @@ def _modules(package_name):
 
 
 LIBRARY_MODULES = [module for package in LIBRARY_PACKAGES for module in _modules(package)]
+# Every module of the package, the ROS shell included, for the docstring check.
+ALL_MODULES = [module for package in ROS_FREE_PACKAGES + ('sdof_ros.nodes',)
+               for module in _modules(package)]
 
 
 def _defined_here(module):
@@ -174,7 +177,8 @@ def _undocumented_parameters(function, docstring, skip_first=False):
 
 def _public_api(module):
     """Yield (qualified name, docstring, parameters missing from its Parameters section)."""
-    for name in module.__all__:
+    public = getattr(module, '__all__', None) or sorted(_defined_here(module))
+    for name in public:
         value = getattr(module, name)
         if inspect.getmodule(value) is not module:
             continue
@@ -192,13 +196,17 @@ def _public_api(module):
                     continue
                 if isinstance(member, property):
                     yield f'{name}.{attribute}', inspect.getdoc(member) or '', []
+                elif isinstance(member, (classmethod, staticmethod)):
+                    doc = inspect.getdoc(member.__func__) or ''
+                    yield (f'{name}.{attribute}', doc, _undocumented_parameters(
+                        member.__func__, doc, skip_first=isinstance(member, classmethod)))
                 elif inspect.isfunction(member):
                     doc = inspect.getdoc(member) or ''
                     yield (f'{name}.{attribute}', doc,
                            _undocumented_parameters(member, doc, skip_first=True))
 
 
-@pytest.mark.parametrize('module', LIBRARY_MODULES, ids=lambda module: module.__name__)
+@pytest.mark.parametrize('module', ALL_MODULES, ids=lambda module: module.__name__)
 def test_public_functions_and_classes_have_numpy_docstrings(module):
     undocumented, unlisted = [], {}
     for name, doc, missing in _public_api(module):

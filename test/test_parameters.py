@@ -217,7 +217,32 @@ def test_joint_check_of_the_new_excitations():
     table = ForceTable([0.0, 1.0], [0.0, 1.0])
     assert check_oscillator({**DEFAULTS, 'excitation.type': 'table'}, table) is None
     # The force of a support motion, c dy/dt + k y, is checked on the system it drives.
-    base = {**DEFAULTS, 'excitation.type': 'base', 'excitation.amplitude': 1e10}
+    base = {**DEFAULTS, 'excitation.type': 'base', 'excitation.amplitude': 1e6}
     assert check_oscillator(base) is None
     reason = check_oscillator({**base, 'stiffness': 1e300})
+    assert reason.startswith('excitation: ') and 'beyond force_limit' in reason
+    reason = check_oscillator({**base, 'stiffness': 1e303, 'mass': 1e300})
     assert reason.startswith('excitation: ') and 'overflows' in reason
+
+
+@pytest.mark.parametrize('changes, words', [
+    # Each of these once stopped a node's stepping or published NaN.
+    ({'excitation.type': 'periodic', 'excitation.fourier_cosine': [1e308, 1e308, 1e308]},
+     'beyond force_limit'),
+    ({'excitation.type': 'harmonic', 'excitation.amplitude': 2e9}, 'beyond force_limit'),
+    ({'excitation.type': 'base', 'excitation.amplitude': 1e8}, 'beyond force_limit'),
+    ({'excitation.type': 'impulse', 'excitation.impulse': 1.0, 'excitation.period': 1e-308},
+     'excitation.period must be'),
+    ({'real_time_factor': 1e-308}, 'real_time_factor must be'),
+    ({'initial_position': 2e9}, 'beyond state_limit'),
+])
+def test_inputs_that_would_stop_the_stepping_are_refused(changes, words):
+    values = {**DEFAULTS, **changes}
+    reason = validate(OSCILLATOR_PARAMETERS, values) or check_oscillator(values)
+    assert reason is not None and words in reason, reason
+
+
+def test_the_excitation_force_may_reach_force_limit_itself():
+    at_limit = {**DEFAULTS, 'excitation.type': 'harmonic', 'excitation.amplitude': 1e9}
+    assert check_oscillator(at_limit) is None
+    assert 'beyond force_limit' in check_oscillator({**at_limit, 'force_limit': 1e8})

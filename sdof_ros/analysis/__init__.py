@@ -36,6 +36,9 @@ from sdof_ros.analysis.frf import receptance
 from sdof_ros.analysis.identification import fit_arx
 from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.analysis.live import observe
+from sdof_ros.analysis.live import Observation
+from sdof_ros.analysis.live import StateWindow
 from sdof_ros.analysis.report import Analysis
 from sdof_ros.analysis.report import AnalysisReport
 from sdof_ros.analysis.report import analyze
@@ -53,6 +56,7 @@ __all__ = [
     'Analysis', 'AnalysisReport', 'analyze', 'ArxCoefficients', 'ArxMethod', 'DecrementMethod',
     'Dwell', 'EnergyReport', 'find_dwells', 'fit_arx', 'fit_decrement', 'FrequencyResponse',
     'FrfError', 'FrfPoint', 'IdentificationError', 'measure_frequency_response',
-    'MethodEstimate', 'MethodEstimates', 'ModalPair', 'ModelComparison', 'read_recording',
-    'receptance', 'Recording', 'RecordedModel', 'RecordingError',
+    'MethodEstimate', 'MethodEstimates', 'ModalPair', 'ModelComparison', 'Observation',
+    'observe', 'read_recording', 'receptance', 'Recording', 'RecordedModel', 'RecordingError',
+    'StateWindow',
 ]

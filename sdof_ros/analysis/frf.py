@@ -31,7 +31,6 @@ dwells and fitted by nonlinear least squares, from the poles the ARX fit identif
 """
 
 import cmath
-from dataclasses import asdict
 from dataclasses import dataclass
 import math
 from typing import Optional, Tuple
@@ -41,6 +40,7 @@ import numpy as np
 from sdof_ros.analysis.identification import consecutive
 from sdof_ros.analysis.identification import IdentificationError
 from sdof_ros.analysis.identification import sample_time
+from sdof_ros.analysis.json_record import JsonRecord
 
 __all__ = [
     'DEFAULT_SINE_TOLERANCE', 'Dwell', 'find_dwells', 'FrequencyResponse', 'FrfError',
@@ -97,7 +97,7 @@ class Dwell:
 
 
 @dataclass(frozen=True)
-class FrfPoint:
+class FrfPoint(JsonRecord):
     """
     The steady-state response at one frequency of a sweep, measured and modelled.
 
@@ -130,18 +130,6 @@ class FrfPoint:
     cycles: int
     fitted_from: float
     fitted_to: float
-
-    def as_dict(self):
-        """
-        Return the JSON object.
-
-        Returns
-        -------
-        dict
-            The fields in order, None for null.
-
-        """
-        return asdict(self)
 
 
 @dataclass(frozen=True)

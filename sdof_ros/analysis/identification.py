@@ -40,12 +40,17 @@ from sdof_ros.physics.system import SdofSystem
 __all__ = [
     'ArxFit', 'consecutive', 'DecrementFit', 'DEFAULT_DAMPING_TOLERANCE', 'energy_decay',
     'Estimate', 'find_extrema', 'fit_arx', 'fit_decrement', 'free_segment',
-    'IdentificationError', 'sample_time',
+    'IdentificationError', 'regression_rows', 'ROBUST_THRESHOLD', 'sample_time',
 ]
 
 # Relative tolerance on zeta = 0 and |zeta| = 1 when naming the regime the data show: an
 # estimate from data never lands exactly on 0 or 1.
 DEFAULT_DAMPING_TOLERANCE = 1e-3
+
+# A robust fit leaves out rows whose one-step error exceeds this many robust standard
+# deviations, refitting at most _ROBUST_ROUNDS times.
+ROBUST_THRESHOLD = 6.0
+_ROBUST_ROUNDS = 6
 
 # Extrema smaller than this fraction of the largest are rounding noise, not motion.
 _PEAK_FLOOR = 1e-9
@@ -140,7 +145,12 @@ class ArxFit:
     rms_residual : float
         Root mean square of the one-step prediction error, in the unit of the position.
     rows : int
-        The regression rows: runs of three consecutive samples.
+        The regression rows used: runs of three consecutive samples (lag apart), less those
+        left out as outliers.
+    lag : int
+        The step of the regression in samples; the poles are those of the step lag * dt.
+    rejected_rows : int
+        The rows a robust fit left out as outliers.
 
     """
 
@@ -154,6 +164,8 @@ class ArxFit:
     static_compliance: Optional[float]
     rms_residual: float
     rows: int
+    lag: int = 1
+    rejected_rows: int = 0
 
 
 def sample_time(times):
@@ -214,7 +226,40 @@ def _modal(stiffness_per_mass, damping_per_mass, tolerance):
     return characterize(SdofSystem(1.0, stiffness_per_mass, c), critical_tolerance=tolerance)
 
 
-def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
+def regression_rows(times, lag=1):
+    """
+    Return the samples k whose x[k - lag], x[k] and x[k + lag] are on the grid, lag apart.
+
+    Parameters
+    ----------
+    times : ndarray
+        Stamps in s.
+    lag : int
+        The step of the regression, in samples.
+
+    Returns
+    -------
+    dt : float
+        The grid step in s (sample_time).
+    rows : ndarray of int
+        The indices k; a gap (dropped messages) leaves out every row that spans it.
+
+    """
+    t = np.asarray(times, dtype=float)
+    dt = sample_time(t)
+    if lag == 1:
+        neighbours = consecutive(t, dt)
+        return dt, np.flatnonzero(neighbours[:-1] & neighbours[1:]) + 1
+    if t.size <= 2 * lag:
+        return dt, np.empty(0, dtype=int)
+    span = lag * dt
+    tolerance = max(2e-9, 1e-3 * dt)
+    before = np.abs(t[lag:-lag] - t[:-2 * lag] - span) <= tolerance
+    after = np.abs(t[2 * lag:] - t[lag:-lag] - span) <= tolerance
+    return dt, np.flatnonzero(before & after) + lag
+
+
+def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE, lag=1, robust=False):
     """
     Fit x[k+1] = a1 x[k] + a2 x[k-1] + b1 f[k] + b2 f[k-1] by least squares.
 
@@ -224,6 +269,14 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
         Stamps (s), coordinate (m or rad) and applied force (N or N*m) at each sample.
     tolerance : float
         Relative tolerance for naming zeta = 0 and zeta = 1.
+    lag : int
+        Regress x[k + lag] on x[k], x[k - lag] (and f[k], f[k - lag]): the same exact model
+        with the step lag * dt, better conditioned when the grid oversamples the motion. Exact
+        for a free motion or a constant force; for a varying force only with lag 1.
+    robust : bool
+        Leave out, by rounds of refits, the rows whose one-step error is an outlier (more than
+        ROBUST_THRESHOLD robust standard deviations, or rounding): rows that span a jump the
+        record does not show, such as an impulse, a bump or a restart from a new state.
 
     Returns
     -------
@@ -247,9 +300,7 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
 
     """
     t, x, f = (np.asarray(a, dtype=float) for a in (times, position, force))
-    dt = sample_time(t)
-    neighbours = consecutive(t, dt)
-    rows = np.flatnonzero(neighbours[:-1] & neighbours[1:]) + 1
+    dt, rows = regression_rows(t, lag)
     if rows.size < 8:
         raise IdentificationError(
             f'too little motion to identify anything: {rows.size} runs of three consecutive '
@@ -259,40 +310,50 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
         raise IdentificationError(
             f'too little motion to identify anything: the position stays at {x[0]:.6g} '
             f'over {x.size} samples')
-    columns = [x[rows], x[rows - 1]]
-    forced = bool(np.any(f[rows] != 0.0) or np.any(f[rows - 1] != 0.0))
-    varying = forced and bool(np.ptp(np.concatenate((f[rows], f[rows - 1]))) > 0.0)
+    columns = [x[rows], x[rows - lag]]
+    forced = bool(np.any(f[rows] != 0.0) or np.any(f[rows - lag] != 0.0))
+    varying = forced and bool(np.ptp(np.concatenate((f[rows], f[rows - lag]))) > 0.0)
     if forced:
         columns.append(f[rows])
     if varying:
-        columns.append(f[rows - 1])
+        columns.append(f[rows - lag])
     design = np.column_stack(columns)
-    target = x[rows + 1]
+    target = x[rows + lag]
     # Column scaling keeps the conditioning test meaningful when force and motion differ by
     # orders of magnitude.
     norms = np.linalg.norm(design, axis=0)
     norms[norms == 0.0] = 1.0
-    singular = np.linalg.svd(design[:, :2] / norms[:2], compute_uv=False)
-    if singular[-1] <= 1e-12 * singular[0]:
-        raise IdentificationError(
-            'too little motion to identify anything: x[k] and x[k-1] are proportional, so the '
-            'record shows at most one mode')
-    solution, _, rank, _ = np.linalg.lstsq(design / norms, target, rcond=None)
-    theta = solution / norms
-    residual = target - design @ theta
+    scaled = design / norms
+    keep = np.ones(rows.size, dtype=bool)
+    theta = _solve(scaled, target) / norms
+    for _ in range(_ROBUST_ROUNDS if robust else 0):
+        residual = target - design @ theta
+        # The median absolute error over 0.6745 is the standard deviation of normal noise;
+        # errors at the rounding of the position are never outliers.
+        spread = float(np.median(np.abs(residual[keep]))) / 0.6745
+        limit = max(ROBUST_THRESHOLD * spread, 64.0 * np.finfo(float).eps * scale)
+        inliers = np.abs(residual) <= limit
+        if np.count_nonzero(inliers) < 8 or np.array_equal(inliers, keep):
+            break
+        keep = inliers
+        theta = _solve(scaled[keep], target[keep]) / norms
+    residual = (target - design @ theta)[keep]
+    scaled = scaled[keep]
     a1, a2 = float(theta[0]), float(theta[1])
     b1 = float(theta[2]) if forced else 0.0
     b2 = float(theta[3]) if varying else 0.0
 
+    step = lag * dt
     z_poles = _z_poles(a1, a2)
-    s_poles, stiffness_per_mass, damping_per_mass = _continuous(z_poles, dt)
+    s_poles, stiffness_per_mass, damping_per_mass = _continuous(z_poles, step)
     ch = _modal(stiffness_per_mass, damping_per_mass, tolerance)
 
-    dof = max(rows.size - design.shape[1], 1)
+    used = int(np.count_nonzero(keep))
+    dof = max(used - design.shape[1], 1)
     variance = float(residual @ residual) / dof
-    covariance = variance * np.linalg.pinv((design / norms).T @ (design / norms))
+    covariance = variance * np.linalg.pinv(scaled.T @ scaled)
     covariance = covariance / np.outer(norms, norms)
-    spreads = _spreads(a1, a2, dt, covariance[:2, :2])
+    spreads = _spreads(a1, a2, step, covariance[:2, :2])
 
     gain_denominator = 1.0 - a1 - a2
     static_compliance = ((b1 + b2) / gain_denominator
@@ -306,7 +367,19 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE):
         z_poles=z_poles, s_poles=s_poles,
         stiffness_per_mass=stiffness_per_mass, damping_per_mass=damping_per_mass,
         static_compliance=static_compliance,
-        rms_residual=float(np.sqrt(np.mean(residual ** 2))), rows=int(rows.size))
+        rms_residual=float(np.sqrt(np.mean(residual ** 2))), rows=used, lag=lag,
+        rejected_rows=int(rows.size - used))
+
+
+def _solve(design, target):
+    """Return the least-squares solution, refusing a record that shows at most one mode."""
+    singular = np.linalg.svd(design[:, :2], compute_uv=False)
+    if singular[-1] <= 1e-12 * singular[0]:
+        raise IdentificationError(
+            'too little motion to identify anything: x[k] and x[k-1] are proportional, so the '
+            'record shows at most one mode')
+    solution, _, _, _ = np.linalg.lstsq(design, target, rcond=None)
+    return solution
 
 
 def _z_poles(a1, a2):

@@ -20,8 +20,8 @@ draws and an :class:`AnalysisReport`, the typed results the analyze executable p
 table and, through :meth:`AnalysisReport.as_dict`, as its --json object.
 """
 
-from dataclasses import asdict
 from dataclasses import dataclass
+from dataclasses import fields
 from dataclasses import replace
 import json
 import math
@@ -43,24 +43,25 @@ from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import free_segment
 from sdof_ros.analysis.identification import IdentificationError
 from sdof_ros.analysis.identification import sample_time
+from sdof_ros.analysis.json_record import JsonRecord
+from sdof_ros.interface.names import MODEL_STATUS_PREFIX
 from sdof_ros.physics.characteristics import Characteristics
 
 __all__ = [
     'Analysis', 'AnalysisReport', 'analyze', 'ArxCoefficients', 'ArxMethod', 'compare',
     'DecrementMethod', 'DEFAULT_MISMATCH_TOLERANCE', 'EnergyReport', 'identified_coefficients',
     'MethodEstimate', 'MethodEstimates', 'ModalPair', 'model_status', 'ModelComparison',
-    'RecordedModel', 'STATUS_PREFIX',
+    'RecordedModel',
 ]
 
 # Relative difference between data and model above which analyze flags a mismatch.
 DEFAULT_MISMATCH_TOLERANCE = 0.01
 # Below this |zeta| the damping ratios are compared absolutely (tolerance x this floor).
 _ZETA_FLOOR = 0.01
-STATUS_PREFIX = 'sdof: '
 
 
 @dataclass(frozen=True)
-class ModalPair:
+class ModalPair(JsonRecord):
     """
     A natural frequency and a damping ratio side by side: a spread, or a difference.
 
@@ -75,18 +76,6 @@ class ModalPair:
 
     natural_frequency: Optional[float]
     damping_ratio: Optional[float]
-
-    def as_dict(self):
-        """
-        Return the JSON object.
-
-        Returns
-        -------
-        dict
-            natural_frequency and damping_ratio, None for null.
-
-        """
-        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -155,7 +144,7 @@ class MethodEstimate:
 
 
 @dataclass(frozen=True)
-class ArxCoefficients:
+class ArxCoefficients(JsonRecord):
     """
     The fitted x[k+1] = a1 x[k] + a2 x[k-1] + b1 f[k] + b2 f[k-1].
 
@@ -172,18 +161,6 @@ class ArxCoefficients:
     a2: float
     b1: float
     b2: float
-
-    def as_dict(self):
-        """
-        Return the JSON object.
-
-        Returns
-        -------
-        dict
-            a1, a2, b1, b2.
-
-        """
-        return asdict(self)
 
 
 @dataclass(frozen=True)
@@ -292,7 +269,7 @@ class MethodEstimates:
 
 
 @dataclass(frozen=True)
-class EnergyReport:
+class EnergyReport(JsonRecord):
     """
     The stored energy 1/2 m v^2 + 1/2 k y^2, y measured from the static deflection.
 
@@ -322,21 +299,9 @@ class EnergyReport:
     free_from: float
     fitted_at_free_from: Optional[float]
 
-    def as_dict(self):
-        """
-        Return the JSON object.
-
-        Returns
-        -------
-        dict
-            The fields in order, None for null.
-
-        """
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class RecordedModel:
+class RecordedModel(JsonRecord):
     """
     The model a recorded /diagnostics status described, parsed from its key-values.
 
@@ -378,23 +343,10 @@ class RecordedModel:
         RecordedModel
 
         """
-        values = status.values
-        return cls(**{name: _number(values.get(name))
-                      for name in ('mass', 'stiffness', 'damping', 'natural_frequency',
-                                   'damping_ratio', 'damped_frequency', 'log_decrement')},
-                   regime=values.get('regime'), stability=values.get('stability'))
-
-    def as_dict(self):
-        """
-        Return the JSON object.
-
-        Returns
-        -------
-        dict
-            The fields in order, None for null.
-
-        """
-        return asdict(self)
+        words = ('regime', 'stability')
+        return cls(**{field.name: (status.values.get(field.name) if field.name in words
+                                   else _number(status.values.get(field.name)))
+                      for field in fields(cls)})
 
 
 @dataclass(frozen=True)
@@ -631,7 +583,7 @@ def model_status(recording):
 
     """
     statuses = [s for s in recording.statuses
-                if s.name.startswith(STATUS_PREFIX) and 'damping_ratio' in s.values]
+                if s.name.startswith(MODEL_STATUS_PREFIX) and 'damping_ratio' in s.values]
     topic_namespace = _namespace(_namespace(recording.topic))
     matching = [s for s in statuses if _namespace(s.hardware_id) == topic_namespace]
     if not matching and len({s.hardware_id for s in statuses}) == 1:

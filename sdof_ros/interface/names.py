@@ -21,8 +21,9 @@ shared by every namespace, as ROS tools expect them.
 
 __all__ = [
     'absolute', 'CLOCK_TOPIC', 'DIAGNOSTICS_NODE', 'DIAGNOSTICS_TOPIC', 'FORCE_TOPIC',
-    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'NAMESPACED_TOPICS', 'OSCILLATOR_NODE', 'PAUSE_SERVICE',
-    'READOUT_NODE', 'REGIME_TOPIC', 'RESET_SERVICE', 'STATE_TOPIC',
+    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'MODEL_STATUS_PREFIX', 'NAMESPACED_TOPICS',
+    'OSCILLATOR_NODE', 'PAUSE_SERVICE', 'READOUT_NODE', 'REGIME_TOPIC', 'RESET_SERVICE',
+    'STATE_TOPIC', 'TIMING_STATUS_SUFFIX',
 ]
 
 OSCILLATOR_NODE = 'sdof_oscillator'
@@ -35,6 +36,11 @@ IMPULSE_TOPIC = 'sdof/impulse'      # std_msgs/Float64, in
 REGIME_TOPIC = 'sdof/regime'        # std_msgs/String, out, transient local
 DIAGNOSTICS_TOPIC = '/diagnostics'  # diagnostic_msgs/DiagnosticArray, out
 CLOCK_TOPIC = '/clock'              # rosgraph_msgs/Clock, out with publish_clock
+
+# diagnostic_msgs/DiagnosticStatus names: 'sdof: <oscillator>' for the model, from the
+# diagnostics node, and '<oscillator>: timing' from the oscillator itself.
+MODEL_STATUS_PREFIX = 'sdof: '
+TIMING_STATUS_SUFFIX = ': timing'
 
 RESET_SERVICE = 'sdof/reset'        # std_srvs/Trigger
 PAUSE_SERVICE = 'sdof/pause'        # std_srvs/SetBool

@@ -15,9 +15,12 @@
 """The parameter tables of the oscillator and diagnostics nodes, and their joint rules."""
 
 from dataclasses import replace
+import math
 
 import numpy as np
 
+from sdof_ros.analysis.live import DEFAULT_IDENTIFICATION_WINDOW
+from sdof_ros.analysis.report import DEFAULT_MISMATCH_TOLERANCE
 from sdof_ros.interface.model_files import resolve_table_path
 from sdof_ros.interface.parameter_spec import node_name_or_empty
 from sdof_ros.interface.parameter_spec import non_empty
@@ -34,16 +37,25 @@ from sdof_ros.physics.system import SdofSystem
 __all__ = [
     'check_oscillator', 'command_line_options', 'DIAGNOSTICS_PARAMETERS', 'excitation_from',
     'load_excitation_table', 'MAX_HARMONICS', 'MAX_RATE_HZ', 'MAX_SWEEP_STEPS',
-    'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS', 'system_from',
+    'MIN_IMPULSE_PERIOD', 'MIN_REAL_TIME_FACTOR', 'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS',
+    'peak_force', 'system_from',
 ]
 
 MAX_RATE_HZ = 100000.0
 MAX_HARMONICS = 100
+MIN_REAL_TIME_FACTOR = 1e-3
+# Impulses repeat at most this often: each one splits a step, and a step must stay short.
+MIN_IMPULSE_PERIOD = 1e-4  # s
 MAX_SWEEP_STEPS = 1000
 
 
 def _at_most_max_harmonics(values):
     return None if len(values) <= MAX_HARMONICS else f'more than {MAX_HARMONICS} terms'
+
+
+def _zero_or_at_least(smallest):
+    # Slower than this, a step's wall period (1 / (rate x factor)) is days long or infinite.
+    return lambda value: None if value == 0.0 or value >= smallest else 'too small (not 0)'
 
 
 def _one_of(choices):
@@ -77,7 +89,8 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
     ParameterSpec('real_time_factor', 1.0,
                   'Simulated seconds per wall-clock second: 1 paces to the wall clock, N runs N '
                   'times faster, 0 runs as fast as the machine allows', minimum=0.0,
-                  maximum=1000.0),
+                  maximum=1000.0, rule=_zero_or_at_least(MIN_REAL_TIME_FACTOR),
+                  rule_text=f'0 or >= {MIN_REAL_TIME_FACTOR:g}'),
     ParameterSpec('publish_clock', False,
                   'Publish rosgraph_msgs/Clock on /clock every step (simulation time then '
                   'starts at 0), for nodes started with use_sim_time, as Gazebo does'),
@@ -85,8 +98,13 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'A force on sdof/force is held until this long after its last message, then '
                   'returns to zero; 0 holds it for ever', unit='s', minimum=0.0),
     ParameterSpec('force_limit', 1e9,
-                  'Force or impulse messages larger than this in magnitude are dropped',
+                  'Force or impulse messages larger than this in magnitude are dropped, and a '
+                  'built-in excitation whose force (or impulse) could pass it is refused',
                   unit='N or N*m (N*s for impulses)', minimum=0.0, exclusive_minimum=True),
+    ParameterSpec('state_limit', 1e9,
+                  'A motion whose position would pass +-this (an unstable system) stops at '
+                  'the last state inside it, reported as ERROR diverged, until sdof/reset',
+                  unit='m or rad', minimum=0.0, exclusive_minimum=True),
     ParameterSpec('excitation.type', 'none',
                   'Built-in excitation, zero before start_time: constant (amplitude + offset), '
                   'harmonic (offset + amplitude sin(theta)), periodic (offset + a waveform or '
@@ -139,7 +157,8 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'impulse/mass', unit='N*s or N*m*s', offline=True),
     ParameterSpec('excitation.period', 0.0,
                   'Repeat period of the impulse; 0 applies it once', unit='s', minimum=0.0,
-                  offline=True),
+                  rule=_zero_or_at_least(MIN_IMPULSE_PERIOD),
+                  rule_text=f'0 or >= {MIN_IMPULSE_PERIOD:g}', offline=True),
     ParameterSpec('excitation.table', '',
                   'CSV file of a table excitation, columns t (s, increasing) and force (N or '
                   'N*m), read each time this (or excitation.type table) is set; a relative '
@@ -173,8 +192,10 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'as lever.yaml finds an installed example; empty: none'),
 )
 
+_FORCE_LIMIT = next(spec for spec in OSCILLATOR_PARAMETERS if spec.name == 'force_limit')
 # The parameters simulate takes as options, in the table's order.
 OFFLINE_PARAMETERS = tuple(spec for spec in OSCILLATOR_PARAMETERS if spec.offline)
+
 
 def _node_names(values):
     for value in values:
@@ -201,6 +222,21 @@ DIAGNOSTICS_PARAMETERS = (
     ParameterSpec('resonance_warning', DEFAULT_RESONANCE_WARNING,
                   'A magnification factor above this is reported as WARN, near resonance',
                   minimum=1.0),
+    ParameterSpec('state_topic', '',
+                  'JointState topic whose motion is identified; empty: sdof/state in the '
+                  "target's namespace (with target_nodes each target's own, and this is not "
+                  'used); with target_node empty it must be given to identify anything',
+                  read_only=True),
+    ParameterSpec('joint', '',
+                  'Joint of state_topic to identify (JointState.name); empty: the first name '
+                  'of each message', read_only=True),
+    ParameterSpec('identification_window', DEFAULT_IDENTIFICATION_WINDOW,
+                  'The latest stretch of stamps fitted, about once a second', unit='s',
+                  minimum=0.0, exclusive_minimum=True, maximum=3600.0),
+    ParameterSpec('mismatch_tolerance', DEFAULT_MISMATCH_TOLERANCE,
+                  'Relative difference in omega_n or zeta between observed and model beyond '
+                  'which model_mismatch is true (for a model zeta below 0.01 absolute, beyond '
+                  'this x 0.01), as analyze --tolerance', minimum=0.0, exclusive_minimum=True),
 ) + tuple(
     replace(spec, description=spec.description + ' (used when target_node is empty)',
             offline=False)
@@ -318,6 +354,38 @@ def excitation_from(values, table=None):
         sweep_dwell=values['excitation.sweep_dwell'])
 
 
+def peak_force(excitation, system):
+    """
+    Return a bound on the magnitude of an excitation's force (its impulse, for impulses).
+
+    Parameters
+    ----------
+    excitation : Excitation
+        The built-in excitation.
+    system : SdofSystem
+        The system it drives (a moving support's force depends on k and c).
+
+    Returns
+    -------
+    float
+        |offset| plus the peak of the rest: the sum of the harmonics' amplitudes, the largest
+        tabulated force times |amplitude|, or the impulse; inf if that overflows.
+
+    Raises
+    ------
+    ValueError
+        If a base excitation's force overflows.
+
+    """
+    peak = abs(excitation.constant)
+    peak += sum(math.hypot(a, b) for _, a, b in excitation.fourier_terms(system))
+    if excitation.table is not None:
+        peak += abs(excitation.amplitude) * float(np.max(np.abs(excitation.table.forces)))
+    if excitation.kind == 'impulse':
+        peak = max(peak, abs(excitation.impulse))
+    return peak
+
+
 def check_oscillator(values, table=None):
     """
     Return why a full oscillator parameter set cannot run, or None.
@@ -342,10 +410,21 @@ def check_oscillator(values, table=None):
     """
     system = system_from(values)
     try:
+        excitation = excitation_from(values, table)
         # With the system, as a base excitation's force c dy/dt + k y depends on it.
-        excitation_from(values, table).fourier_terms(system)
+        peak = peak_force(excitation, system)
     except ValueError as error:
         return f'excitation: {error}'
+    # As for the force messages: beyond force_limit it is refused (offline, where there is no
+    # such parameter, beyond its default).
+    limit = values.get('force_limit', _FORCE_LIMIT.default)
+    if not peak <= limit:
+        return (f'excitation: its force reaches {peak!r} N or N*m (or the impulse N*s), '
+                f'beyond force_limit {limit!r}')
+    limit = values.get('state_limit')
+    if limit is not None and not abs(values['initial_position']) <= limit:
+        return (f'initial_position {values["initial_position"]!r} is beyond state_limit '
+                f'{limit!r} (m or rad)')
     phi, gamma = discretize(system, 1.0 / values['rate'])
     if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):
         return (f'mass {system.mass!r}, stiffness {system.stiffness!r}, damping '

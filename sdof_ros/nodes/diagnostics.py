@@ -13,11 +13,14 @@
 # limitations under the License.
 
 """
-The diagnostics node: follows oscillators' parameters and reports regime, stability, forced
-response and sampling.
+The diagnostics node: what the model and the motion of each oscillator followed say.
+
+It follows oscillators' parameters and reports regime, stability, forced response and
+sampling, and identifies the system from the motion it sees on a JointState stream.
 """
 
 from functools import partial
+import struct
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -31,10 +34,16 @@ from rclpy.qos import qos_profile_parameter_events
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 
+from sdof_ros.analysis.live import INSUFFICIENT_MOTION
+from sdof_ros.analysis.live import Observation
+from sdof_ros.analysis.live import observe
+from sdof_ros.analysis.live import observed_assessment
+from sdof_ros.analysis.live import StateWindow
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_NODE
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import REGIME_TOPIC
+from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
 from sdof_ros.interface.parameters import excitation_from
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
@@ -42,6 +51,7 @@ from sdof_ros.interface.parameters import system_from
 from sdof_ros.nodes.parameter_gate import ParameterGate
 from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.physics.assessment import assess
+from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 COEFFICIENTS = ('mass', 'stiffness', 'damping')
@@ -53,6 +63,70 @@ PUBLISH_PERIOD = 1.0  # s, as diagnostic_updater publishes
 # Latched, so a subscriber that comes late still gets the current regime.
 REGIME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The oscillator's state is reliable; the deep queue holds a 10 kHz stream between drains
+# and through a fit.
+STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)
+# The state streams are taken in batches this often, serialized, never one callback each: an
+# executor wake-up per message would cost most of a core at 1 kHz.
+DRAIN_PERIOD = 0.05  # s
+_STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in '<>'}
+_COUNT = {order: struct.Struct(order + 'I') for order in '<>'}
+_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
+
+
+def _aligned(offset, alignment):
+    # CDR aligns relative to the end of the 4-byte encapsulation header.
+    return 4 + (offset - 4 + alignment - 1) // alignment * alignment
+
+
+def joint_sample(data, joint):
+    """
+    Return (stamp in ns, position, effort) of one joint of a serialized JointState.
+
+    Parameters
+    ----------
+    data : bytes
+        The message as CDR (a raw subscription's).
+    joint : bytes
+        The joint's name, UTF-8; empty for the first one.
+
+    Returns
+    -------
+    tuple or None
+        None when the message has no such joint or no position for it; the effort is 0 where
+        the message has none.
+
+    """
+    order = '<' if data[1] & 1 else '>'
+    count_of = _COUNT[order].unpack_from
+    seconds, nanoseconds, length = _STAMP_AND_LENGTH[order].unpack_from(data, 4)
+    offset = _aligned(16 + length, 4)
+    (names,) = count_of(data, offset)
+    offset += 4
+    index = None
+    for i in range(names):
+        offset = _aligned(offset, 4)
+        (length,) = count_of(data, offset)
+        if index is None and (not joint or data[offset + 4:offset + 3 + length] == joint):
+            index = i
+        offset += 4 + length
+    if index is None:
+        return None
+    values = []
+    for _ in range(3):   # position, velocity, effort
+        offset = _aligned(offset, 4)
+        (count,) = count_of(data, offset)
+        offset += 4
+        if count:   # an empty sequence has no padding to its elements
+            offset = _aligned(offset, 8)
+        values.append(_DOUBLE[order].unpack_from(data, offset + 8 * index)[0]
+                      if index < count else None)
+        offset += 8 * count
+    position, _, effort = values
+    if position is None:
+        return None
+    return (seconds * 1_000_000_000 + nanoseconds, position,
+            0.0 if effort is None else effort)
 
 
 def _value_from(name, message):
@@ -60,6 +134,10 @@ def _value_from(name, message):
     spec = FOLLOWED[name]
     value = spec.coerce(parameter_value_to_python(message))
     return value if spec.check(value) is None else None
+
+
+def _ignore(message):
+    """Never called: the state subscriptions are drained by a timer, not by an executor."""
 
 
 def _namespace_of(node_name):
@@ -92,6 +170,10 @@ class Target:
         self.request_in_flight = False
         self.updated_since_request = set()
         self.changed_by_event = False
+        self.window = None          # StateWindow of the identified motion, if one is followed
+        self.state_topic = None
+        self.observation = None
+        self.model_key = None       # the coefficients and rate the window's motion is of
 
     def known(self):
         """Return whether mass, stiffness and damping are all known."""
@@ -118,7 +200,9 @@ class Diagnostics(Node):
     ParameterEventHandler. One DiagnosticStatus per target, in the order given: target_nodes
     if set, else target_node; with both empty the node reports on its own mass, stiffness and
     damping. Each target's regime goes, latched, to sdof/regime: with target_nodes in the
-    target's namespace, else in this node's.
+    target's namespace, else in this node's. Each target's JointState stream (state_topic, else
+    the sdof/state of its namespace; standalone only state_topic) is kept over the last
+    identification_window seconds and identified once a second.
 
     Parameters
     ----------
@@ -134,6 +218,7 @@ class Diagnostics(Node):
 
     # So that destroy_node works whatever point the constructor reached.
     _parameter_events = None
+    _state_node = None
 
     def __init__(self, **kwargs):
         super().__init__(DIAGNOSTICS_NODE, **kwargs)
@@ -141,8 +226,8 @@ class Diagnostics(Node):
         values = self._gate.values
         self._diagnostics_publisher = self.create_publisher(
             DiagnosticArray, DIAGNOSTICS_TOPIC, 10)
-        names = list(values['target_nodes']) or ([values['target_node']]
-                                                  if values['target_node'] else [])
+        names = list(values['target_nodes']) or (
+            [values['target_node']] if values['target_node'] else [])
         self._standalone = not names
         self.targets = []
         if self._standalone:
@@ -160,7 +245,8 @@ class Diagnostics(Node):
             # callbacks: updating once per event keeps an atomic change of several
             # parameters from being reported half applied.
             self._parameter_events.add_parameter_event_callback(self._on_event_handled)
-        self.create_timer(PUBLISH_PERIOD, self.publish)
+        self._follow_states(values)
+        self.create_timer(PUBLISH_PERIOD, self._tick)
         self._update()
 
     @property
@@ -182,11 +268,73 @@ class Diagnostics(Node):
         target.poll_timer = self.create_timer(0.1, partial(self._request_parameters, target))
         return target
 
+    def _follow_states(self, values):
+        """Subscribe each target's JointState stream: state_topic, else its sdof/state."""
+        self._joint = values['joint'].encode()
+        self._streams = []
+        for target in self.targets:
+            if values['target_nodes']:
+                topic = absolute(STATE_TOPIC, _namespace_of(target.name))
+            elif values['state_topic']:
+                topic = values['state_topic']
+            elif not self._standalone:
+                topic = absolute(STATE_TOPIC, _namespace_of(target.name))
+            else:
+                continue    # standalone: no motion to identify unless state_topic is given
+            if self._state_node is None:
+                # Its subscriptions are never in an executor's wait set: _drain takes them.
+                self._state_node = Node(
+                    f'_{self.get_name()}_state', namespace=self.get_namespace(),
+                    context=self.context, use_global_arguments=False,
+                    start_parameter_services=False, enable_rosout=False)
+            target.window = StateWindow()
+            target.observation = Observation(regime=INSUFFICIENT_MOTION, samples=0,
+                                             reason='no sample yet')
+            # Resolved (and remapped) by this node's rules: the helper node has none of its own,
+            # so that a global __node:= does not rename it onto this one.
+            subscription = self._state_node.create_subscription(
+                JointState, self.resolve_topic_name(topic), _ignore, STATE_QOS, raw=True)
+            target.state_topic = subscription.topic_name
+            self._streams.append((subscription, target.window))
+        if self._streams:
+            self.create_timer(DRAIN_PERIOD, self._drain)
+
+    def _drain(self):
+        """Append every JointState sample that arrived to its window."""
+        joint = self._joint
+        for subscription, window in self._streams:
+            handle = subscription.handle
+            with handle:
+                while True:
+                    taken = handle.take_message(JointState, True)
+                    if taken is None:
+                        break
+                    try:
+                        sample = joint_sample(taken[0], joint)
+                    except (struct.error, IndexError):
+                        continue   # not a JointState this parser understands
+                    if sample is not None:
+                        window.append(*sample)
+
+    def _tick(self):
+        """Identify each followed motion over its window, then publish."""
+        values = self._gate.values
+        if self._state_node is not None:
+            self._drain()
+        for target in self.targets:
+            if target.window is not None:
+                target.observation = observe(*target.window.latest(
+                    values['identification_window']))
+        self.publish()
+
     def destroy_node(self):
         """Destroy the parameter event handler's subscription, then the node."""
         if self._parameter_events is not None:
             self._parameter_events.destroy()
             self._parameter_events = None
+        if self._state_node is not None:
+            self._state_node.destroy_node()
+            self._state_node = None
         super().destroy_node()
 
     def _on_parameters(self, changed):
@@ -243,10 +391,22 @@ class Diagnostics(Node):
             except ValueError as error:
                 self.get_logger().warning(f'{target.name} has unusable coefficients: {error}')
                 continue
+            self._restart_window_on_change(target)
             target.assessment = assess(
                 system, target.excitation(), target.values.get('rate'),
                 values['critical_damping_tolerance'], values['resonance_warning'])
         self.publish()
+
+    def _restart_window_on_change(self, target):
+        # The motion before a change of the target's coefficients or rate is another system's:
+        # compared with the new model it would be a mismatch that is not there.
+        key = tuple(target.values.get(name) for name in COEFFICIENTS + ('rate',))
+        if (target.window is not None and not self._standalone
+                and target.model_key not in (None, key)):
+            target.window.clear()
+            target.observation = Observation(regime=INSUFFICIENT_MOTION, samples=0,
+                                             reason='the model changed')
+        target.model_key = key
 
     def status(self, target=None):
         """
@@ -262,7 +422,8 @@ class Diagnostics(Node):
         diagnostic_msgs.msg.DiagnosticStatus
             Named 'sdof: <target>' with the target as hardware_id: STALE until mass,
             stiffness and damping are all known, then the level, message and key-values of
-            sdof_ros.physics.assessment.assess.
+            sdof_ros.physics.assessment.assess, with those of the motion observed on its state
+            topic (sdof_ros.analysis.live.observed_assessment).
 
         """
         target = target or self.targets[0]
@@ -272,6 +433,10 @@ class Diagnostics(Node):
             status.level = DiagnosticStatus.STALE
             status.message = f'waiting for the parameters of {target.name}'
             return status
+        if target.observation is not None:
+            found = observed_assessment(found, target.observation,
+                                        self._gate.values['mismatch_tolerance'],
+                                        with_model=not self._standalone)
         status.level = bytes([found.level])
         status.message = found.message
         status.values = [KeyValue(key=key, value=value) for key, value in found.key_values]

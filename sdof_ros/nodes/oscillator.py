@@ -18,6 +18,7 @@ import math
 import sys
 import threading
 import time
+import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -37,6 +38,7 @@ from sdof_ros.interface.names import OSCILLATOR_NODE
 from sdof_ros.interface.names import PAUSE_SERVICE
 from sdof_ros.interface.names import RESET_SERVICE
 from sdof_ros.interface.names import STATE_TOPIC
+from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
 from sdof_ros.interface.parameters import check_oscillator
 from sdof_ros.interface.parameters import excitation_from
 from sdof_ros.interface.parameters import load_excitation_table
@@ -45,6 +47,7 @@ from sdof_ros.interface.parameters import system_from
 from sdof_ros.nodes.parameter_gate import ParameterGate
 from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.nodes.state_message import StateSerializer
+from sdof_ros.physics.characteristics import format_number
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
 from sdof_ros.physics.force_table import ForceTableError
@@ -141,7 +144,12 @@ class Oscillator(Node):
         self._wake = threading.Event()
         self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
         self._previous_switch_interval = None
-        self._overflow_reported = False
+        self._paused_by_request = False
+        self._state_limit = values['state_limit']
+        # Simulation time (s since start or reset) at which the motion passed state_limit.
+        self._diverged_at = None
+        # Why the stepping thread failed, if it ever does: the process then exits non-zero.
+        self.failure = None
         if self._pending_model is not None:
             self._apply_model()
 
@@ -236,7 +244,10 @@ class Oscillator(Node):
             self._integrator.reset(values['initial_position'], values['initial_velocity'])
             self._reset_pending = True
             self._external_force.take_impulse()  # dropped: they were meant for the old motion
-            self._overflow_reported = False
+            if self._diverged_at is not None:
+                self._diverged_at = None
+                self._stepper.set_paused(self._paused_by_request)
+        self._wake.set()
         response.success = True
         response.message = (f'reset to position {values["initial_position"]!r}, velocity '
                             f'{values["initial_velocity"]!r}')
@@ -244,8 +255,10 @@ class Oscillator(Node):
 
     def _on_pause(self, request, response):
         with self._lock:
-            # Resumed on a fresh deadline grid: the paused time is not caught up.
-            self._stepper.set_paused(request.data)
+            self._paused_by_request = bool(request.data)
+            # Resumed on a fresh deadline grid: the paused time is not caught up. A diverged
+            # motion stays stopped until a reset.
+            self._stepper.set_paused(self._paused_by_request or self._diverged_at is not None)
         self._wake.set()
         response.success = True
         response.message = 'paused' if request.data else 'running'
@@ -263,7 +276,6 @@ class Oscillator(Node):
             if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
                 # Also the force of a base excitation, c dy/dt + k y, follows k and c here.
                 self._integrator.set_system(system_from(values), 1.0 / values['rate'])
-                self._overflow_reported = False
             if any(name.startswith('excitation.') for name in changed):
                 self._integrator.set_excitation(excitation_from(values, self._table))
             if 'rate' in changed:
@@ -274,6 +286,7 @@ class Oscillator(Node):
                 self._wake.set()
             if values['publish_clock'] and self._clock_publisher is None:
                 self._clock_publisher = self.create_publisher(Clock, CLOCK_TOPIC, 10)
+            self._state_limit = values['state_limit']
             self._external_force.force_limit = values['force_limit']
             self._external_force.timeout = values['force_timeout']
 
@@ -288,9 +301,18 @@ class Oscillator(Node):
         """Report on /diagnostics the step rate achieved over the last window."""
         with self._lock:
             report = self._stepper.end_window()
-        status = DiagnosticStatus(name=f'{self.get_name()}: timing',
+        status = DiagnosticStatus(name=self.get_name() + TIMING_STATUS_SUFFIX,
                                   hardware_id=self.get_fully_qualified_name())
-        if report.paused:
+        diverged_at = self._diverged_at
+        if diverged_at is not None:
+            status.level = DiagnosticStatus.ERROR
+            status.message = (f'diverged at t = {diverged_at:.6g} s: |q| passed state_limit '
+                              f'{self._gate.values["state_limit"]:g}; stopped at the last state '
+                              'inside it until sdof/reset')
+        elif self.failure is not None:
+            status.level = DiagnosticStatus.ERROR
+            status.message = f'stepping failed: {self.failure}'
+        elif report.paused:
             status.message = 'paused'
         elif report.behind:
             status.level = DiagnosticStatus.WARN
@@ -306,6 +328,7 @@ class Oscillator(Node):
             KeyValue(key='achieved_real_time_factor',
                      value=repr(report.achieved_real_time_factor)),
             KeyValue(key='slipped_steps', value=str(report.slipped_steps)),
+            KeyValue(key='diverged_at', value=format_number(diverged_at)),
         ]
         lateness = report.lateness_percentiles_us()
         if lateness is not None:
@@ -319,6 +342,8 @@ class Oscillator(Node):
 
     def _advance(self):
         """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
+        if self._diverged_at is not None:
+            return   # the rest of a batch after the step that left state_limit
         if self._reset_pending:
             # The first stamp after a reset carries the initial condition itself.
             self._reset_pending = False
@@ -328,33 +353,64 @@ class Oscillator(Node):
         if external_force.pending_impulse:
             # An impulse is a velocity jump I/m at the step boundary.
             self._integrator.apply_impulse(external_force.take_impulse())
+        position, velocity = self._integrator.position, self._integrator.velocity
+        # Written so that NaN fails too: nothing non-finite or beyond the bound is published.
+        if not (-self._state_limit <= position <= self._state_limit
+                and -math.inf < velocity < math.inf):
+            self._diverge()
+            return
         stamp_ns = self._sim_clock.advance()
         self._topic_force = external_force.force_now()
         self._publish(stamp_ns)
 
+    def _diverge(self):
+        # Called on the stepping thread with the lock held.
+        self._diverged_at = self._integrator.time
+        self._stepper.set_paused(True)
+        self.get_logger().error(
+            f'diverged at t = {self._diverged_at:.6g} s: |q| passed state_limit '
+            f'{self._state_limit:g} (m or rad); the last state published is the last inside '
+            'it; call sdof/reset (after changing the parameters) to go on')
+
     def _run(self):
         stepper = self._stepper
         try:
+            self._step_until_stopped(stepper)
+        except Exception as error:  # noqa: B902 - whatever stops the stepping must be told
+            if self._stop_event.is_set() or not self.context.ok():
+                return   # the context shut down under us on Ctrl-C
+            self._fail(error)
+
+    def _fail(self, error):
+        # A node whose stepping died must not go on answering as if it ran: say so, then end
+        # the process with a non-zero status (see runner.run_nodes).
+        self.failure = f'{type(error).__name__}: {error}'
+        self.get_logger().error(
+            f'the stepping thread failed and the node stops: {self.failure}\n'
+            + ''.join(traceback.format_exception(error)))
+        try:
+            self._publish_timing()
+        finally:
+            self.context.try_shutdown()
+
+    def _step_until_stopped(self, stepper):
+        with self._lock:
+            stepper.restart()
+            self._publish(self._sim_clock.stamp_ns())
+        while not self._stop_event.is_set():
             with self._lock:
-                stepper.restart()
-                self._publish(self._sim_clock.stamp_ns())
-            while not self._stop_event.is_set():
-                with self._lock:
-                    due = stepper.run_due()
-                    wait = stepper.wait_time()
-                    caught_up = due > LATE_STEPS_WARNING and stepper.paced
-                if caught_up:
-                    self.get_logger().warning(
-                        f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
-                        throttle_duration_sec=5.0)
-                if wait > 0.0:
-                    self._wake.wait(wait)
-                    self._wake.clear()
-                else:
-                    time.sleep(0)  # running flat out: let the executor thread have the GIL
-        except Exception:  # noqa: B902 - the context may be shut down under us on Ctrl-C
-            if not self._stop_event.is_set() and self.context.ok():
-                raise
+                due = stepper.run_due()
+                wait = stepper.wait_time()
+                caught_up = due > LATE_STEPS_WARNING and stepper.paced
+            if caught_up:
+                self.get_logger().warning(
+                    f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
+                    throttle_duration_sec=5.0)
+            if wait > 0.0:
+                self._wake.wait(wait)
+                self._wake.clear()
+            else:
+                time.sleep(0)  # running flat out: let the executor thread have the GIL
 
     def _publish(self, stamp_ns):
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
@@ -367,11 +423,6 @@ class Oscillator(Node):
             clock = self._clock_message.clock
             clock.sec, clock.nanosec = seconds, nanoseconds
             self._clock_publisher.publish(self._clock_message)
-        if not self._overflow_reported and not (math.isfinite(position)
-                                                and math.isfinite(velocity)):
-            self._overflow_reported = True
-            self.get_logger().error(
-                'the state left double precision (unstable system); change the parameters')
 
 
 def main(args=None):

@@ -44,7 +44,8 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     Returns
     -------
     int
-        The process exit status: 0, or 2 when a parameter given at start-up breaks its rule.
+        The process exit status: 0; 1 when a node failed on a thread of its own (its
+        `failure` attribute says why); 2 when a parameter given at start-up breaks its rule.
 
     """
     if threading.current_thread() is threading.main_thread():
@@ -83,7 +84,10 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
                 stop()
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    # A node that failed on a thread of its own (the oscillator's stepping) shut the context
+    # down to stop the process; that is an error, whatever ended the spin.
+    failures = [node.failure for node in nodes if getattr(node, 'failure', None)]
+    return 1 if failures else 0
 
 
 def _on_first_interrupt(signum, frame):

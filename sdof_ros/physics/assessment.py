@@ -43,7 +43,9 @@ DEFAULT_RESONANCE_WARNING = 5.0
 LEVEL_RULES = (
     ('OK', 'asymptotically stable, not near resonance, at least 20 samples per period'),
     ('WARN', 'marginally stable; or the magnification factor above resonance_warning '
-             '(near resonance); or fewer than 20 samples per period (coarse)'),
+             '(near resonance); or fewer than 20 samples per period (coarse); or the observed '
+             "omega_n or zeta differ from the model's beyond mismatch_tolerance (model "
+             'mismatch)'),
     ('ERROR', 'unstable; or undamped and driven at its natural frequency (unbounded growth); '
               'or fewer than 2 samples per period (the published signal aliases)'),
     ('STALE', "the target's mass, stiffness and damping are not known yet"),

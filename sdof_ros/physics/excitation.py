@@ -630,6 +630,7 @@ class Excitation:
         """Return the next table sample strictly after t >= start_time, or inf."""
         return self._table_span(*self._table_segment(t))[1]
 
+
 def _waveform_terms(waveform, amplitude, harmonics):
     """Return the first `harmonics` non-zero Fourier terms of a waveform of peak amplitude."""
     terms = []

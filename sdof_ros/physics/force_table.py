@@ -113,8 +113,8 @@ class ForceTable:
         if bad.size:
             raise ForceTableError(f'rows {bad[0] + 1} and {bad[0] + 2}: the slope between '
                                   f'them overflows')
-        for array in (times, forces, slopes):
-            array.flags.writeable = False
+        for column in (times, forces, slopes):
+            column.flags.writeable = False
         self._times, self._forces, self._slopes = times, forces, slopes
         digest = hashlib.blake2b(times.tobytes() + forces.tobytes(), digest_size=8)
         self._hash = int.from_bytes(digest.digest(), 'little')

@@ -174,10 +174,10 @@ class ExactIntegrator:
     the next, and any number of events in one step is exact. A step without events is a few
     multiplications with the cached one-step transition; a piece of a split step costs one
     matrix exponential (three with track_energy; tens of microseconds each, more on a loaded
-    machine) the first time its length occurs. Piece lengths are rounded to a power of two of 4 to 8 ulps of the
-    clock, below the rounding of the event instants themselves, so a table sampled on the step
-    grid costs no exponential at all, one sampled at a fixed spacing off it a few per doubling
-    of the time, and only irregular samples one per piece.
+    machine) the first time its length occurs. Piece lengths are rounded to a power of two of
+    4 to 8 ulps of the clock, below the rounding of the event instants themselves, so a table
+    sampled on the step grid costs no exponential at all, one sampled at a fixed spacing off it
+    a few per doubling of the time, and only irregular samples one per piece.
 
     Time is the excitation's clock, k * dt from the last reset (rebased when dt changes), never
     a running sum.

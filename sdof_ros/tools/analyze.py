@@ -69,7 +69,17 @@ def parser():
 
 
 class Progress:
-    """Reading progress on standard error, every 10 %, for bags worth waiting for."""
+    """
+    Reading progress on standard error, every 10 %, for bags worth waiting for.
+
+    Called as progress(done, total) by sdof_ros.analysis.bag.read_recording.
+
+    Parameters
+    ----------
+    stream : file
+        Where the progress lines go; standard error by default.
+
+    """
 
     def __init__(self, stream=sys.stderr):
         self._stream = stream
@@ -215,7 +225,17 @@ def frf_table(report):
 
 
 def write_csv(analysis, stream):
-    """Export stamp (ns), time (s), position, velocity, force and energy per sample."""
+    """
+    Export stamp (ns), time (s), position, velocity, force and energy per sample.
+
+    Parameters
+    ----------
+    analysis : sdof_ros.analysis.report.Analysis
+        What analyze() returned.
+    stream : file
+        A text stream to write the CSV to.
+
+    """
     writer = csv.writer(stream, lineterminator='\n')
     writer.writerow(('stamp_ns', 't', 'x', 'v', 'f', 'energy'))
     recording = analysis.recording
@@ -225,7 +245,21 @@ def write_csv(analysis, stream):
 
 
 def main(argv=None):
-    """Analyse a bag; exit 1 with a one-line reason when it cannot be analysed."""
+    """
+    Analyse a bag and print, export and plot the result.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line after the program name; sys.argv[1:] by default.
+
+    Returns
+    -------
+    int
+        The exit status: 0; 1 with a one-line reason when the bag cannot be analysed; 3 with
+        --fail-on-mismatch when the data and the recorded model disagree.
+
+    """
     arguments = parser()
     options = arguments.parse_args(sys.argv[1:] if argv is None else argv)
     if options.json and options.csv == '-':

@@ -1,0 +1,40 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+
+"""The one way the analysis results become JSON objects."""
+
+from dataclasses import asdict
+
+__all__ = ['JsonRecord']
+
+
+class JsonRecord:
+    """
+    A dataclass whose JSON object is its fields, in order, nested records included.
+
+    Quantities that do not exist are None, which json.dumps writes as null.
+    """
+
+    def as_dict(self):
+        """
+        Return the JSON object.
+
+        Returns
+        -------
+        dict
+            The fields in order, None for null.
+
+        """
+        return asdict(self)
