@@ -171,9 +171,10 @@ def test_json_uses_the_key_names_of_describe(underdamped_bag, tmp_path):
     for key in ('period', 'quality_factor'):
         assert report[key] == pytest.approx(described[key], rel=0.01), key
     # The /diagnostics recorded beside the motion say what describe says of the same system.
-    [recorded] = {tuple(s.values.items()) for s in read_recording(str(underdamped_bag)).statuses
-                  if s.name == 'sdof: /sdof_oscillator' and s.values}
-    recorded = dict(recorded)
+    # (The observed_* keys of the live identification change as the window fills; the model's
+    # keys do not.)
+    recorded = [s.values for s in read_recording(str(underdamped_bag)).statuses
+                if s.name == 'sdof: /sdof_oscillator' and s.values][-1]
     assert [key for key in recorded if key in FIELDS] == list(FIELDS)
     for key in FIELDS:
         if key == 'poles':

@@ -15,6 +15,8 @@
 """sdof_diagnostics identifying the motion it sees: live, from a foreign stream, mismatched."""
 
 import math
+import os
+import signal
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -186,3 +188,26 @@ def test_a_joint_of_a_foreign_joint_state_stream_is_identified_without_an_oscill
     # The node's own coefficients are not a model of the elbow: no comparison.
     assert values['model_mismatch'] == 'undefined'
     assert np.isfinite(float(values['observed_damping_ratio_spread']))
+
+
+def test_a_frozen_oscillator_is_no_longer_identified(launch, probe):
+    # kill -9 or SIGSTOP: the last fit must not stand for a motion that no longer comes.
+    oscillator = launch('oscillator', ros_arguments=['-p', 'rate:=500.0',
+                                                     '-p', 'real_time_factor:=2.0'])
+    diagnostics = launch('diagnostics', ros_arguments=['-p', 'identification_window:=3.0'])
+    statuses = Statuses(probe)
+    assert probe.spin_until(lambda: statuses.observed('/sdof_oscillator'), 60.0), (
+        oscillator.stderr, diagnostics.stderr)
+    os.kill(oscillator.process.pid, signal.SIGSTOP)
+    try:
+        assert probe.spin_until(lambda: statuses.values('/sdof_oscillator').get(
+            'observed_regime') == 'insufficient_motion', 30.0), statuses.values(
+                '/sdof_oscillator')
+    finally:
+        os.kill(oscillator.process.pid, signal.SIGCONT)
+    assert 'no sample on /sdof/state' in statuses.latest('/sdof_oscillator').message or \
+        statuses.values('/sdof_oscillator')['observed_natural_frequency'] == 'undefined'
+    # Going on again, it is identified again.
+    assert probe.spin_until(lambda: statuses.observed('/sdof_oscillator'), 60.0)
+    for process in (diagnostics, oscillator):
+        assert process.interrupt() == 0, process.stderr

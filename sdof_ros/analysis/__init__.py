@@ -36,8 +36,8 @@ from sdof_ros.analysis.frf import receptance
 from sdof_ros.analysis.identification import fit_arx
 from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import IdentificationError
-from sdof_ros.analysis.live import observe
 from sdof_ros.analysis.live import Observation
+from sdof_ros.analysis.live import observe
 from sdof_ros.analysis.live import StateWindow
 from sdof_ros.analysis.report import Analysis
 from sdof_ros.analysis.report import AnalysisReport

@@ -36,9 +36,9 @@ from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
     'check_oscillator', 'command_line_options', 'DIAGNOSTICS_PARAMETERS', 'excitation_from',
-    'load_excitation_table', 'MAX_HARMONICS', 'MAX_RATE_HZ', 'MAX_SWEEP_STEPS',
-    'MIN_IMPULSE_PERIOD', 'MIN_REAL_TIME_FACTOR', 'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS',
-    'peak_force', 'system_from',
+    'load_excitation_table', 'MAX_EVENTS_PER_STEP', 'MAX_HARMONICS', 'MAX_PHASE', 'MAX_RATE_HZ',
+    'MAX_SWEEP_STEPS', 'MIN_IMPULSE_PERIOD', 'MIN_REAL_TIME_FACTOR', 'OFFLINE_PARAMETERS',
+    'OSCILLATOR_PARAMETERS', 'peak_force', 'system_from',
 ]
 
 MAX_RATE_HZ = 100000.0
@@ -46,6 +46,10 @@ MAX_HARMONICS = 100
 MIN_REAL_TIME_FACTOR = 1e-3
 # Impulses repeat at most this often: each one splits a step, and a step must stay short.
 MIN_IMPULSE_PERIOD = 1e-4  # s
+# Beyond this n theta of the highest harmonic would lose every digit of the angle.
+MAX_PHASE = 1e6  # rad
+# Each event (an impulse, a table sample, a sweep's switch) splits a step; this many at most.
+MAX_EVENTS_PER_STEP = 100
 MAX_SWEEP_STEPS = 1000
 
 
@@ -103,8 +107,9 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   unit='N or N*m (N*s for impulses)', minimum=0.0, exclusive_minimum=True),
     ParameterSpec('state_limit', 1e9,
                   'A motion whose position would pass +-this (an unstable system) stops at '
-                  'the last state inside it, reported as ERROR diverged, until sdof/reset',
-                  unit='m or rad', minimum=0.0, exclusive_minimum=True),
+                  'the last state inside it, reported as ERROR diverged, until sdof/reset '
+                  '(simulate: its output ends there, with exit status 1)',
+                  unit='m or rad', minimum=0.0, exclusive_minimum=True, offline=True),
     ParameterSpec('excitation.type', 'none',
                   'Built-in excitation, zero before start_time: constant (amplitude + offset), '
                   'harmonic (offset + amplitude sin(theta)), periodic (offset + a waveform or '
@@ -130,7 +135,8 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
     ParameterSpec('excitation.phase', 0.0,
                   'Phase of the fundamental at start_time: '
                   'theta = 2 pi frequency (t - start_time) + phase; a sweep starts every '
-                  'dwell at it', unit='rad', offline=True),
+                  'dwell at it', unit='rad', minimum=-MAX_PHASE, maximum=MAX_PHASE,
+                  offline=True),
     ParameterSpec('excitation.offset', 0.0, 'Constant force added from start_time',
                   unit='N or N*m', offline=True),
     ParameterSpec('excitation.start_time', 0.0,
@@ -354,6 +360,22 @@ def excitation_from(values, table=None):
         sweep_dwell=values['excitation.sweep_dwell'])
 
 
+def _too_many_events(excitation, dt):
+    # Events come closer than this, and one step has to split at too many instants.
+    shortest = dt / MAX_EVENTS_PER_STEP
+    if excitation.kind == 'impulse' and 0.0 < excitation.period < shortest:
+        return (f'impulses every {excitation.period!r} s are more than {MAX_EVENTS_PER_STEP} '
+                f'per step of {dt!r} s')
+    if excitation.kind == 'sweep' and excitation.sweep_dwell < dt:
+        return f'a sweep dwell of {excitation.sweep_dwell!r} s is shorter than a step ({dt!r} s)'
+    if excitation.table is not None:
+        segment = float(np.min(np.diff(excitation.table.times)))
+        if segment < shortest:
+            return (f'table samples {segment!r} s apart are more than {MAX_EVENTS_PER_STEP} per '
+                    f'step of {dt!r} s')
+    return None
+
+
 def peak_force(excitation, system):
     """
     Return a bound on the magnitude of an excitation's force (its impulse, for impulses).
@@ -421,6 +443,9 @@ def check_oscillator(values, table=None):
     if not peak <= limit:
         return (f'excitation: its force reaches {peak!r} N or N*m (or the impulse N*s), '
                 f'beyond force_limit {limit!r}')
+    reason = _too_many_events(excitation, 1.0 / values['rate'])
+    if reason is not None:
+        return f'excitation: {reason}'
     limit = values.get('state_limit')
     if limit is not None and not abs(values['initial_position']) <= limit:
         return (f'initial_position {values["initial_position"]!r} is beyond state_limit '

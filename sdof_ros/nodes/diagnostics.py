@@ -21,6 +21,7 @@ sampling, and identifies the system from the motion it sees on a JointState stre
 
 from functools import partial
 import struct
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -42,6 +43,7 @@ from sdof_ros.analysis.live import StateWindow
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_NODE
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import MODEL_STATUS_PREFIX
 from sdof_ros.interface.names import REGIME_TOPIC
 from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
@@ -65,10 +67,14 @@ REGIME_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # The oscillator's state is reliable; the deep queue holds a 10 kHz stream between drains
 # and through a fit.
-STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)
+# Best effort matches reliable and best-effort publishers alike (sensor drivers publish best
+# effort); a sample lost now and then is a gap the identification handles.
+STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.BEST_EFFORT)
 # The state streams are taken in batches this often, serialized, never one callback each: an
 # executor wake-up per message would cost most of a core at 1 kHz.
 DRAIN_PERIOD = 0.05  # s
+# With no sample for this long the stream has stopped: nothing is identified from it.
+STREAM_TIMEOUT = 2.0  # s
 _STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in '<>'}
 _COUNT = {order: struct.Struct(order + 'I') for order in '<>'}
 _DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
@@ -165,6 +171,7 @@ class Target:
         self.values = dict(values or {})
         self.assessment = None
         self.last_regime = None
+        self.last_sample_at = None   # monotonic s of the last sample of its state stream
         self.client = None
         self.poll_timer = None
         self.request_in_flight = False
@@ -295,14 +302,15 @@ class Diagnostics(Node):
             subscription = self._state_node.create_subscription(
                 JointState, self.resolve_topic_name(topic), _ignore, STATE_QOS, raw=True)
             target.state_topic = subscription.topic_name
-            self._streams.append((subscription, target.window))
+            self._streams.append((subscription, target))
         if self._streams:
             self.create_timer(DRAIN_PERIOD, self._drain)
 
     def _drain(self):
         """Append every JointState sample that arrived to its window."""
         joint = self._joint
-        for subscription, window in self._streams:
+        for subscription, target in self._streams:
+            window = target.window
             handle = subscription.handle
             with handle:
                 while True:
@@ -315,14 +323,24 @@ class Diagnostics(Node):
                         continue   # not a JointState this parser understands
                     if sample is not None:
                         window.append(*sample)
+                        target.last_sample_at = time.monotonic()
 
     def _tick(self):
         """Identify each followed motion over its window, then publish."""
         values = self._gate.values
         if self._state_node is not None:
             self._drain()
+        now = time.monotonic()
         for target in self.targets:
-            if target.window is not None:
+            if target.window is None:
+                continue
+            silent = now - target.last_sample_at if target.last_sample_at is not None else None
+            if silent is not None and silent > STREAM_TIMEOUT:
+                # A killed, paused or diverged oscillator: its last fit is not the motion now.
+                target.observation = Observation(
+                    regime=INSUFFICIENT_MOTION, samples=0,
+                    reason=f'no sample on {target.state_topic} for {silent:.1f} s')
+            else:
                 target.observation = observe(*target.window.latest(
                     values['identification_window']))
         self.publish()
@@ -392,9 +410,14 @@ class Diagnostics(Node):
                 self.get_logger().warning(f'{target.name} has unusable coefficients: {error}')
                 continue
             self._restart_window_on_change(target)
-            target.assessment = assess(
-                system, target.excitation(), target.values.get('rate'),
-                values['critical_damping_tolerance'], values['resonance_warning'])
+            try:
+                target.assessment = assess(
+                    system, target.excitation(), target.values.get('rate'),
+                    values['critical_damping_tolerance'], values['resonance_warning'])
+            except (ArithmeticError, ValueError) as error:
+                # Coefficients at the edge of double precision: say so, keep running.
+                self.get_logger().error(f'{target.name}: cannot assess {system}: {error}',
+                                        throttle_duration_sec=5.0)
         self.publish()
 
     def _restart_window_on_change(self, target):
@@ -427,7 +450,8 @@ class Diagnostics(Node):
 
         """
         target = target or self.targets[0]
-        status = DiagnosticStatus(name=f'sdof: {target.name}', hardware_id=target.name)
+        status = DiagnosticStatus(name=MODEL_STATUS_PREFIX + target.name,
+                                  hardware_id=target.name)
         found = target.assessment
         if found is None:
             status.level = DiagnosticStatus.STALE

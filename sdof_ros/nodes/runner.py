@@ -20,6 +20,9 @@ import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import get_current_signal_handlers_options
+from rclpy.signals import SignalHandlerOptions
+from rclpy.signals import uninstall_signal_handlers
 
 from sdof_ros.nodes.parameter_gate import ParameterStartupError
 
@@ -75,6 +78,12 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
             raise
     finally:
         _ignore_further_interrupts()
+        # After a Ctrl-C, rclpy's own signal thread triggers the executor's SIGINT guard
+        # condition whenever it gets the CPU: destroying that guard condition first
+        # (executor.shutdown) would make it a use-after-free, SIGSEGV. Uninstalling rclpy's
+        # handlers joins that thread, so nothing below races it.
+        if get_current_signal_handlers_options() != SignalHandlerOptions.NO:
+            uninstall_signal_handlers()
         if executor is not None:
             # Its guard conditions go now, not when it is collected after the context.
             executor.shutdown()

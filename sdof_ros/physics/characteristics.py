@@ -270,7 +270,10 @@ def format_number(value):
         repr of the float (it reads back exactly), or 'undefined' for None.
 
     """
-    return 'undefined' if value is None else repr(float(value))
+    # A quantity that over- or underflowed double precision is as good as not there.
+    if value is None or not math.isfinite(value):
+        return 'undefined'
+    return repr(float(value))
 
 
 def _key_value(name, value):

@@ -22,6 +22,8 @@ m_eq = sum r^2 m, k_eq = sum r^2 k and c_eq = sum r^2 c (Rayleigh's energy metho
 
 from dataclasses import dataclass
 import math
+import os
+import stat
 from typing import Optional, Tuple
 
 from sdof_ros.physics.system import SdofSystem
@@ -434,6 +436,9 @@ def load_model(path):
     """
     import yaml
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            # A FIFO or a device would block the open, or never end.
+            raise ModelError(f'{path}: not a regular file')
         with open(path, encoding='utf-8') as stream:
             document = yaml.safe_load(stream)
     except OSError as error:

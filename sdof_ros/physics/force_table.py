@@ -35,6 +35,7 @@ import hashlib
 import io
 import math
 import os
+import stat
 
 import numpy as np
 
@@ -223,7 +224,11 @@ def load_force_table(path):
 
     """
     try:
-        size = os.stat(path).st_size
+        status = os.stat(path)
+        if not stat.S_ISREG(status.st_mode):
+            # A FIFO or a device would block the open, or never end.
+            raise ForceTableError(f'{path}: not a regular file')
+        size = status.st_size
         if size > MAX_TABLE_BYTES:
             raise ForceTableError(f'{path}: {size} bytes, more than the limit of '
                                   f'{MAX_TABLE_BYTES} bytes')

@@ -14,6 +14,8 @@
 
 """Offline simulation: the oscillator's exact steps without a ROS graph, as fast as possible."""
 
+import math
+
 import numpy as np
 
 from sdof_ros.physics.integrator import ExactIntegrator
@@ -23,7 +25,8 @@ __all__ = ['exact_response', 'RESPONSE_COLUMNS']
 RESPONSE_COLUMNS = ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated', 'input_work')
 
 
-def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=None):
+def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=None,
+                   state_limit=math.inf):
     """
     Return the response at t_k = k dt, k = 0..steps, one row per instant.
 
@@ -44,6 +47,10 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
         dq/dt at t = 0, in m/s (rad/s).
     excitation : Excitation or None
         The built-in excitation; None for none.
+    state_limit : float
+        The response ends before the first instant where |q| passes this (m or rad) or a
+        column leaves double precision: an unstable system's rows stop at the last state
+        inside it, and fewer than steps + 1 come back.
 
     Returns
     -------
@@ -79,6 +86,9 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
         if index:
             integrator.step()
         q, v, f = integrator.position, integrator.velocity, integrator.excitation_force()
-        rows[index] = (index * dt, q, v, (f - c * v - k * q) / m, f, 0.5 * m * v * v,
-                       0.5 * k * q * q, integrator.dissipated_energy, integrator.input_work)
+        row = (index * dt, q, v, (f - c * v - k * q) / m, f, 0.5 * m * v * v, 0.5 * k * q * q,
+               integrator.dissipated_energy, integrator.input_work)
+        if not (abs(q) <= state_limit and math.isfinite(sum(row))):
+            return rows[:index]
+        rows[index] = row
     return rows

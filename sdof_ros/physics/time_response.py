@@ -106,6 +106,8 @@ def time_response(characteristics):
     if ch.stability != ASYMPTOTICALLY_STABLE:
         return TimeResponse()
     decay_rates = sorted(-pole.real for pole in ch.poles)
+    if not decay_rates[0] > 0.0:
+        return TimeResponse()   # the slow pole underflowed to zero
     time_constant = 1.0 / decay_rates[0]
     fast = 1.0 / decay_rates[1] if ch.regime == OVERDAMPED else None
     zeta = ch.damping_ratio

@@ -219,7 +219,7 @@ def main(argv=None):
     try:
         rows = exact_response(system_from(values), 1.0 / rate, steps,
                               values['initial_position'], values['initial_velocity'],
-                              excitation_from(values, table))
+                              excitation_from(values, table), values['state_limit'])
     except MemoryError:
         print(f'error: {steps + 1} rows (--duration x --rate) do not fit in memory',
               file=sys.stderr)
@@ -236,5 +236,12 @@ def main(argv=None):
                   file=sys.stderr)
             return 1
         write_bag(rows, options.output, rate, values['joint_name'], options.topic)
-    print(f'{steps} steps in {elapsed:.3f} s ({steps / elapsed:.0f} steps/s)', file=sys.stderr)
+    done = len(rows) - 1
+    print(f'{done} steps in {elapsed:.3f} s ({done / elapsed:.0f} steps/s)', file=sys.stderr)
+    if done < steps:
+        # Written up to the last state inside the bound, as the node stops there too.
+        print(f'error: the motion diverged: |q| passed state_limit {values["state_limit"]:g} '
+              f'at t = {(done + 1) / rate:.6g} s; the output ends at the last state inside it',
+              file=sys.stderr)
+        return 1
     return 0
