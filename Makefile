@@ -29,7 +29,7 @@ run: $(INSTALLED)
 	$(VENV)/bin/bringup --ros-args --params-file config/default.yaml
 
 test: $(INSTALLED)
-	$(VENV_PYTHON) -m pytest test
+	$(VENV_PYTHON) -m pytest test --durations=15
 
 # The benchmark suite (about 15 minutes): figures for docs/benchmarks.md, not pass/fail.
 bench: $(INSTALLED)
