@@ -94,3 +94,11 @@ def test_quantities_that_leave_double_precision_are_undefined():
     # The slow pole of this set underflows to zero: no time constant, no division by zero.
     measures = time_response(characterize(SdofSystem(1e-8, 1e-300, 1e30)))
     assert measures.time_constant is None and measures.settling_time is None
+
+
+def test_a_table_whose_scaled_peak_passes_force_limit_is_refused():
+    table = ForceTable([0.0, 1.0, 2.0], [0.0, -3.0, 1.0])
+    assert table.peak == 3.0 and table.shortest_interval == 1.0
+    scaled = {'excitation.type': 'table', 'excitation.amplitude': 1e9 / 3.0}
+    assert reason_for(scaled, table) is None
+    assert 'beyond force_limit' in reason_for({**scaled, 'force_limit': 1e8}, table)

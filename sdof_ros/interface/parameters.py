@@ -369,7 +369,7 @@ def _too_many_events(excitation, dt):
     if excitation.kind == 'sweep' and excitation.sweep_dwell < dt:
         return f'a sweep dwell of {excitation.sweep_dwell!r} s is shorter than a step ({dt!r} s)'
     if excitation.table is not None:
-        segment = float(np.min(np.diff(excitation.table.times)))
+        segment = excitation.table.shortest_interval
         if segment < shortest:
             return (f'table samples {segment!r} s apart are more than {MAX_EVENTS_PER_STEP} per '
                     f'step of {dt!r} s')
@@ -402,7 +402,7 @@ def peak_force(excitation, system):
     peak = abs(excitation.constant)
     peak += sum(math.hypot(a, b) for _, a, b in excitation.fourier_terms(system))
     if excitation.table is not None:
-        peak += abs(excitation.amplitude) * float(np.max(np.abs(excitation.table.forces)))
+        peak += abs(excitation.amplitude) * excitation.table.peak
     if excitation.kind == 'impulse':
         peak = max(peak, abs(excitation.impulse))
     return peak

@@ -86,7 +86,7 @@ class ForceTable:
 
     """
 
-    __slots__ = ('_times', '_forces', '_slopes', '_hash')
+    __slots__ = ('_times', '_forces', '_slopes', '_hash', '_shortest_interval', '_peak')
 
     def __init__(self, times, forces):
         times, forces = _column(times, 't'), _column(forces, 'force')
@@ -117,6 +117,9 @@ class ForceTable:
         for column in (times, forces, slopes):
             column.flags.writeable = False
         self._times, self._forces, self._slopes = times, forces, slopes
+        # Kept, so that the parameter checks of every later set need not scan the table again.
+        self._shortest_interval = float(steps.min())
+        self._peak = float(np.max(np.abs(forces)))
         digest = hashlib.blake2b(times.tobytes() + forces.tobytes(), digest_size=8)
         self._hash = int.from_bytes(digest.digest(), 'little')
 
@@ -134,6 +137,16 @@ class ForceTable:
     def slopes(self):
         """Return the N segments' slopes in N/s (N*m/s): (f_i+1 - f_i) / (t_i+1 - t_i)."""
         return self._slopes
+
+    @property
+    def shortest_interval(self):
+        """Return the shortest time between two samples in s."""
+        return self._shortest_interval
+
+    @property
+    def peak(self):
+        """Return the largest |force| of the samples in N (N*m)."""
+        return self._peak
 
     @property
     def duration(self):
