@@ -218,3 +218,24 @@ def test_a_rate_change_restarts_the_deadlines_and_the_window():
         stepper.set_pacing(0.0, 1.0)
     with pytest.raises(ValueError):
         stepper.set_pacing(100.0, -1.0)
+
+
+@pytest.mark.parametrize('real_time_factor', [1.0, 0.0])
+def test_a_step_that_pauses_the_stepping_ends_its_batch(real_time_factor):
+    clock = FakeMonotonic()
+    plant = Plant(clock)
+    steppers = []
+
+    def step():
+        plant()
+        if plant.steps == 3:
+            steppers[0].set_paused(True)   # as the oscillator does when the motion diverges
+
+    stepper = Stepper(step, 100.0, real_time_factor, now=clock)
+    steppers.append(stepper)
+    stepper.restart()
+    clock.now += 0.5   # 50 steps due when paced
+    assert stepper.run_due() == 3
+    assert plant.steps == stepper.steps_done == 3
+    assert stepper.run_due() == 0
+    assert len(stepper.end_window().lateness_s) == (3 if real_time_factor else 0)

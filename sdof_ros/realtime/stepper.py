@@ -218,10 +218,12 @@ class Stepper:
             return 0
         step = self._step
         if not self._paced:
-            for _ in range(MAX_STEPS_PER_BATCH):
+            ran = 0
+            while ran < MAX_STEPS_PER_BATCH and not self.paused:
                 step()
-            self.steps_done += MAX_STEPS_PER_BATCH
-            return MAX_STEPS_PER_BATCH
+                ran += 1
+            self.steps_done += ran
+            return ran
         pacer = self._pacer
         due = pacer.due()
         if due > self._backlog_limit:
@@ -238,6 +240,11 @@ class Stepper:
         for ahead in range(1, due + 1):
             step()
             record(now() - deadline(ahead))
+            if self.paused:
+                # The step stopped the stepping (a motion that diverged): the rest of the
+                # batch is not run, nor counted.
+                due = ahead
+                break
         pacer.mark_done(due)
         self.steps_done += due
         return due
