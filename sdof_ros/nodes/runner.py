@@ -72,9 +72,10 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         print(f'error: {error}', file=sys.stderr)
         return 2
     except Exception:  # noqa: B902
-        # Ctrl-C during start-up shuts the context down under whatever rclpy call runs then;
-        # that call's error is the shutdown, not a fault.
-        if rclpy.ok():
+        # Ctrl-C shuts the context down under whatever rclpy call runs then, and a
+        # KeyboardInterrupt raised while pybind11 converts a call's arguments comes out as a
+        # RuntimeError: after a Ctrl-C, that error is the interruption, not a fault.
+        if rclpy.ok() and not _interrupted.is_set():
             raise
     finally:
         _ignore_further_interrupts()
@@ -99,7 +100,11 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
     return 1 if failures else 0
 
 
+_interrupted = threading.Event()
+
+
 def _on_first_interrupt(signum, frame):
+    _interrupted.set()
     _ignore_further_interrupts()
     raise KeyboardInterrupt
 
