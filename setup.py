@@ -16,6 +16,8 @@ setup(
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/models', glob('config/models/*.yaml')),
         ('share/' + package_name + '/config/tables', glob('config/tables/*.csv')),
+        ('share/' + package_name + '/urdf', glob('urdf/*.urdf')),
+        ('share/' + package_name + '/rviz', glob('rviz/*.rviz')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
@@ -33,6 +35,8 @@ setup(
             'describe = sdof_ros.entry_points:describe',
             'simulate = sdof_ros.entry_points:simulate',
             'analyze = sdof_ros.entry_points:analyze',
+            'viewer = sdof_ros.entry_points:viewer',
+            'oscillator_group = sdof_ros.entry_points:oscillator_group',
         ],
     },
 )

@@ -23,7 +23,14 @@ shell does.
 """
 
 import importlib
+import os
 import signal
+
+# Before numpy loads OpenBLAS: its threads only cost here. The products are small (a few
+# states), and on a loaded machine with few cores waking a second BLAS thread made scipy's
+# expm of a 6 x 6 matrix 10 ms instead of 0.02 ms (docs/benchmarks.md): every parameter change
+# of a node, and simulate's blocks, pay for those. A setting of the user's own is kept.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 
 def _run(module_name):
@@ -64,6 +71,16 @@ def diagnostics():
 def bringup():
     """Run oscillator and diagnostics in one process."""
     return _run('sdof_ros.nodes.bringup')
+
+
+def oscillator_group():
+    """Run several sdof_oscillator nodes in one process."""
+    return _run('sdof_ros.nodes.oscillator_group')
+
+
+def viewer():
+    """Serve the live page of an oscillator."""
+    return _run('sdof_ros.nodes.viewer')
 
 
 def describe():

@@ -55,12 +55,12 @@ def stamp_ns(message):
 class Recorder:
     """Messages received on a topic by a probe, each with its monotonic arrival time."""
 
-    def __init__(self, probe, message_type=None, topic='/sdof/state'):
+    def __init__(self, probe, message_type=None, topic='/sdof/state', qos=100):
         if message_type is None:
             from sensor_msgs.msg import JointState as message_type
         self.messages = []
         self.arrivals = []
-        probe.node.create_subscription(message_type, topic, self._on_message, 100)
+        probe.node.create_subscription(message_type, topic, self._on_message, qos)
 
     def _on_message(self, message):
         self.messages.append(message)
@@ -147,6 +147,44 @@ class NodeProcess:
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait()
+
+
+def values_of(status):
+    """Return a DiagnosticStatus's key-values as a dict."""
+    return {kv.key: kv.value for kv in status.values}
+
+
+class Statuses:
+    """The sdof model statuses of /diagnostics, newest last, looked up by target."""
+
+    def __init__(self, probe):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.arrays = []
+        probe.node.create_subscription(DiagnosticArray, '/diagnostics', self.arrays.append, 10)
+
+    def latest(self, hardware_id):
+        """Return the newest status of a target (its fully qualified name), or None."""
+        for array in reversed(self.arrays):
+            for status in array.status:
+                if status.name == f'sdof: {hardware_id}':
+                    return status
+        return None
+
+    def known(self, hardware_id):
+        """Return whether the newest status of a target is not STALE."""
+        from diagnostic_msgs.msg import DiagnosticStatus
+        status = self.latest(hardware_id)
+        return status is not None and status.level != DiagnosticStatus.STALE
+
+    def values(self, hardware_id):
+        """Return the key-values of a target's newest status ({} before the first)."""
+        status = self.latest(hardware_id)
+        return {} if status is None else values_of(status)
+
+    def observed(self, hardware_id, regime=None):
+        """Return whether the newest status shows an identified motion (of that regime)."""
+        seen = self.values(hardware_id).get('observed_regime')
+        return seen not in (None, 'insufficient_motion') and regime in (None, seen)
 
 
 class Probe:

@@ -14,6 +14,7 @@
 
 """The analyze report on recordings built in memory: which model it compares with, and how."""
 
+from dataclasses import replace
 import json
 import math
 import re
@@ -156,6 +157,15 @@ def estimate_json(estimate):
             'log_decrement': estimate.log_decrement,
             'spread': {'natural_frequency': estimate.natural_frequency_spread,
                        'damping_ratio': estimate.damping_ratio_spread}}
+
+
+def test_json_writes_a_quantity_that_left_double_precision_as_undefined():
+    analysis = analyze(recording(statuses=[], m=1.0, k=100.0, c=1.0))
+    report = replace(analysis.report, sample_time=math.nan, duration=math.inf)
+    text = report.to_json()
+    printed = json.loads(text, parse_constant=lambda name: pytest.fail(f'{name} in the JSON'))
+    assert printed['sample_time'] == 'undefined' and printed['duration'] == 'undefined'
+    assert printed['samples'] == analysis.report.samples
 
 
 @pytest.mark.parametrize('case', ['agreeing', 'disagreeing', 'overdamped, no model'])

@@ -18,41 +18,17 @@ import math
 import os
 import signal
 
-from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 import numpy as np
 import pytest
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from ros_harness import Statuses
 from sdof_ros.physics.offline import exact_response
 from sdof_ros.physics.system import SdofSystem
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
-
-
-class Statuses:
-    """The sdof statuses of /diagnostics, newest last."""
-
-    def __init__(self, probe):
-        self.arrays = []
-        probe.node.create_subscription(DiagnosticArray, '/diagnostics', self.arrays.append, 10)
-
-    def latest(self, hardware_id):
-        for array in reversed(self.arrays):
-            for status in array.status:
-                if status.name == f'sdof: {hardware_id}':
-                    return status
-        return None
-
-    def values(self, hardware_id):
-        status = self.latest(hardware_id)
-        return {} if status is None else {kv.key: kv.value for kv in status.values}
-
-    def observed(self, hardware_id, regime=None):
-        """Return whether the latest status shows an identified motion (of that regime)."""
-        seen = self.values(hardware_id).get('observed_regime')
-        return seen not in (None, 'insufficient_motion') and regime in (None, seen)
 
 
 def test_a_live_oscillator_is_identified_and_kicks_do_not_move_the_estimate(launch, probe):

@@ -16,39 +16,17 @@
 
 import math
 
-from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
 import pytest
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
+from ros_harness import Statuses
+from ros_harness import values_of
 from std_msgs.msg import String
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-class Statuses:
-    """The sdof statuses of /diagnostics, by hardware_id, and the arrays they came in."""
-
-    def __init__(self, probe):
-        self.arrays = []
-        probe.node.create_subscription(DiagnosticArray, '/diagnostics', self.arrays.append, 10)
-
-    def latest(self, hardware_id):
-        for array in reversed(self.arrays):
-            for status in array.status:
-                if status.hardware_id == hardware_id and status.name.startswith('sdof: '):
-                    return status
-        return None
-
-    def known(self, hardware_id):
-        status = self.latest(hardware_id)
-        return status is not None and status.level != DiagnosticStatus.STALE
-
-
-def values_of(status):
-    return {kv.key: kv.value for kv in status.values}
 
 
 def watched(launch, probe, oscillator_arguments, diagnostics_arguments=()):

@@ -93,10 +93,11 @@ def test_a_bad_table_at_runtime_is_refused_and_changes_nothing(launch, probe, tm
     empty = tmp_path / 'empty.csv'
     empty.write_text('')
     refused = {
-        str(decreasing): f'{decreasing}: line 4: t = 0.1 is not after the previous t = 0.2',
-        str(empty): f'{empty}: empty: no header line with t and force',
-        str(tmp_path / 'none.csv'): f'{tmp_path}/none.csv: cannot read: No such file or '
-                                    'directory',
+        str(decreasing): f'excitation.table: {decreasing}: line 4: t = 0.1 is not after the '
+                         'previous t = 0.2',
+        str(empty): f'excitation.table: {empty}: empty: no header line with t and force',
+        str(tmp_path / 'none.csv'): f'excitation.table: {tmp_path}/none.csv: cannot read: No '
+                                    'such file or directory',
         '': 'excitation: a table excitation needs a table (excitation.table), got none',
     }
     for value, reason in refused.items():
@@ -151,9 +152,9 @@ def test_a_table_is_read_again_when_set_and_when_the_type_becomes_table(
 
 @pytest.mark.parametrize('parameters, line', [
     (['excitation.type:=table', 'excitation.table:={directory}/bad.csv'],
-     'error: {directory}/bad.csv: line 3: force = inf is not finite'),
+     'error: excitation.table: {directory}/bad.csv: line 3: force = inf is not finite'),
     (['excitation.table:={directory}/none.csv'],
-     'error: {directory}/none.csv: cannot read: No such file or directory'),
+     'error: excitation.table: {directory}/none.csv: cannot read: No such file or directory'),
     (['excitation.type:=table'],
      'error: excitation: a table excitation needs a table (excitation.table), got none'),
 ])

@@ -34,14 +34,16 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 ROS_FREE_PACKAGES = ('sdof_ros.physics', 'sdof_ros.analysis', 'sdof_ros.interface',
-                     'sdof_ros.realtime', 'sdof_ros.tools')
+                     'sdof_ros.realtime', 'sdof_ros.tools', 'sdof_ros.display',
+                     'sdof_ros.web')
 LIBRARY_PACKAGES = ('sdof_ros.physics', 'sdof_ros.analysis')
 
 # What a ROS graph needs and a library user may not have: the client library, its helpers,
 # launch, and the generated message packages the nodes use.
 ROS_PACKAGES = ('rclpy', 'rpyutils', 'rosidl_parser', 'rosidl_runtime_py', 'launch',
-                'launch_ros', 'builtin_interfaces', 'diagnostic_msgs', 'rcl_interfaces',
-                'rosgraph_msgs', 'sensor_msgs', 'std_msgs', 'std_srvs')
+                'launch_ros', 'builtin_interfaces', 'diagnostic_msgs', 'geometry_msgs',
+                'rcl_interfaces', 'rosgraph_msgs', 'sensor_msgs', 'std_msgs', 'std_srvs',
+                'visualization_msgs')
 
 # Imports the modules, then every module of the packages, and, given a directory, runs the
 # tools' cores there; prints as JSON what it imported, the tools' exit statuses and the ROS

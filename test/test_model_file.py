@@ -54,7 +54,7 @@ def test_model_file_sets_the_coefficients_and_reloads_all_or_nothing(launch, pro
     bad.write_text('elements:\n  - {type: mass, value: 1.0}\n  - {type: spring, valeu: 5.0}\n')
     [result] = probe.set_parameters('/sdof_oscillator', {'model_file': str(bad)})
     assert not result.successful
-    assert result.reason.startswith(f'{bad}: element 1 (spring): ')
+    assert result.reason.startswith(f'model_file: {bad}: element 1 (spring): ')
     assert coefficients(probe) == pytest.approx((0.45, 80.0, 1.25))
     value = probe.get_parameters('/sdof_oscillator', ['model_file'])['model_file']
     assert value.string_value == str(MODELS / 'lever.yaml')
@@ -68,4 +68,5 @@ def test_unreadable_model_file_stops_start_up_with_one_line(launch, tmp_path):
     assert process.wait() == 2
     lines = process.stderr.strip().splitlines()
     assert len(lines) == 1, lines
-    assert lines[0] == f'error: {tmp_path}/none.yaml: cannot read: No such file or directory'
+    assert lines[0] == (f'error: model_file: {tmp_path}/none.yaml: cannot read: No such file or '
+                        'directory')

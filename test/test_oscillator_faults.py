@@ -130,3 +130,23 @@ def test_a_failing_stepping_thread_is_reported_and_ends_the_process(probe):
     assert probe.spin_until(lambda: any(
         s.level == DiagnosticStatus.ERROR and 'stepping failed' in s.message
         for s in timing), 10.0), timing
+
+
+@pytest.mark.parametrize('executable', ['oscillator', 'diagnostics'])
+def test_a_node_the_middleware_refuses_exits_with_its_reason(launch, tmp_path, monkeypatch,
+                                                             executable):
+    # Security enforced with an enclave of empty files: the PyPI Fast DDS has no security
+    # plugins, a build with them refuses the certificates; either way the node cannot be made.
+    enclave = tmp_path / 'keystore' / 'enclaves' / 'sdof'
+    enclave.mkdir(parents=True)
+    for name in ('identity_ca.cert.pem', 'cert.pem', 'key.pem', 'permissions_ca.cert.pem',
+                 'governance.p7s', 'permissions.p7s'):
+        (enclave / name).write_text('')
+    monkeypatch.setenv('ROS_SECURITY_ENABLE', 'true')
+    monkeypatch.setenv('ROS_SECURITY_STRATEGY', 'Enforce')
+    monkeypatch.setenv('ROS_SECURITY_KEYSTORE', str(tmp_path / 'keystore'))
+    process = launch(executable, ros_arguments=['--enclave', '/sdof'])
+    assert process.wait(timeout=30.0) == 1, process.stderr
+    errors = [line for line in process.stderr.splitlines() if line.startswith('error: ')]
+    assert len(errors) == 1 and 'creating node' in errors[0], process.stderr
+    assert 'Traceback' not in process.stderr, process.stderr

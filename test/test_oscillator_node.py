@@ -25,7 +25,7 @@ from rclpy.context import Context
 from ros_harness import Recorder
 from ros_harness import stamp_ns
 from sdof_ros.nodes.oscillator import Oscillator
-from sdof_ros.nodes.oscillator import SWITCH_INTERVAL
+from sdof_ros.realtime.stepping_thread import SWITCH_INTERVAL
 from std_srvs.srv import Trigger
 
 MASS, STIFFNESS, DAMPING = 2.0, 50.0, 1.0

@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / 'README.md'
 # The ROS-free layers; the nodes' docstrings would need a ROS graph to run.
 DOCUMENTED_PACKAGES = ('sdof_ros.physics', 'sdof_ros.analysis', 'sdof_ros.interface',
-                       'sdof_ros.realtime', 'sdof_ros.tools')
+                       'sdof_ros.realtime', 'sdof_ros.display', 'sdof_ros.web', 'sdof_ros.tools')
 
 _FENCE = re.compile(r'^```pycon\n(.*?)^```$', re.S | re.M)
 

@@ -17,8 +17,10 @@
 import math
 import os
 from pathlib import Path
+import signal
 import subprocess
 import sys
+import time
 
 from closed_forms import forced_closed_form
 from closed_forms import free_response
@@ -320,3 +322,91 @@ def test_a_table_type_without_a_table_or_with_a_missing_one_exits_1(tmp_path):
                  '--output', '-')
     assert result.returncode == 1
     assert result.stderr.strip() == f'error: {missing}: cannot read: No such file or directory'
+
+
+def test_npz_and_mat_hold_the_csv_columns(tmp_path):
+    from scipy.io import loadmat
+    common = ['--mass', '2', '--stiffness', '50', '--damping', '0.4', '--excitation', 'impulse',
+              '--impulse', '0.3', '--period', '0.2345', '--start-time', '0.05', '--rate', '200',
+              '--duration', '3']
+    results = {suffix: run(*common, '--output', str(tmp_path / f'out{suffix}'))
+               for suffix in ('.csv', '.npz', '.mat')}
+    assert all(result.returncode == 0 for result in results.values()), results
+    data = np.genfromtxt(tmp_path / 'out.csv', delimiter=',', names=True)
+    assert len(data) == 601
+    with np.load(tmp_path / 'out.npz') as npz:
+        assert list(npz.keys()) == list(data.dtype.names)
+        for name in data.dtype.names:
+            np.testing.assert_allclose(npz[name], data[name], rtol=1e-14, atol=0, err_msg=name)
+    mat = loadmat(tmp_path / 'out.mat')
+    for name in data.dtype.names:
+        assert mat[name].shape == (601, 1)
+        np.testing.assert_allclose(mat[name][:, 0], data[name], rtol=1e-14, atol=0,
+                                   err_msg=name)
+    # No temporary file is left beside them.
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['out.csv', 'out.mat', 'out.npz']
+
+
+@pytest.mark.parametrize('output, limit', [('big.npz', '20,000,000'), ('big.mat', '20,000,000'),
+                                           ('big.csv', '100,000,000'), ('-', '100,000,000'),
+                                           ('big_bag', '100,000,000')])
+def test_an_output_beyond_its_size_limit_is_refused(tmp_path, output, limit):
+    target = output if output == '-' else str(tmp_path / output)
+    result = run('--rate', '1000', '--duration', '1e6', '--output', target)
+    assert result.returncode == 1 and result.stdout == ''
+    assert result.stderr.strip().count('\n') == 0
+    assert result.stderr.startswith('error: --duration x --rate is 1,000,000,000 steps, more '
+                                    f'than the {limit}'), result.stderr
+    assert list(tmp_path.iterdir()) == []
+    text = ' '.join(parser().format_help().split())
+    assert '20,000,000 to .npz or .mat' in text and '100,000,000 steps' in text
+
+
+def test_an_interrupted_csv_holds_whole_rows_and_exits_130(tmp_path):
+    out = tmp_path / 'long.csv'
+    # 1e8 steps: far more than CSV can take in the time of a test.
+    process = subprocess.Popen([SIMULATE, '--excitation', 'harmonic', '--amplitude', '1',
+                                '--rate', '1000', '--duration', '1e5', '--output', str(out)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60.0
+        while (not out.exists() or out.stat().st_size < 10_000) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert process.poll() is None, process.communicate()
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 130, stderr
+    assert 'Traceback' not in stderr and 'interrupted by SIGINT' in stderr
+    text = out.read_text()
+    assert text.endswith('\n')
+    data = np.genfromtxt(out, delimiter=',', names=True)
+    assert data.dtype.names == ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated',
+                                'input_work')
+    assert len(data) >= 1000 and np.all(np.isfinite(data.view((float, 9))))
+    np.testing.assert_array_equal(data['t'], np.arange(len(data)) * (1.0 / 1000.0))
+    assert f'holds the {len(data)} rows' in stderr
+
+
+def test_sigterm_leaves_an_npz_with_the_rows_computed(tmp_path, monkeypatch, capsys):
+    from sdof_ros.tools import simulate
+    calls = []
+    fill = simulate.BlockResponse.fill
+
+    def fill_then_signal(self, out):
+        calls.append(len(out))
+        if len(calls) == 3:
+            os.kill(os.getpid(), signal.SIGTERM)   # noted, then the third chunk finishes
+        return fill(self, out)
+
+    monkeypatch.setattr(simulate.BlockResponse, 'fill', fill_then_signal)
+    out = tmp_path / 'stopped.npz'
+    status = simulate.main(['--rate', '1000', '--duration', '1000', '--output', str(out)])
+    assert status == 143
+    assert 'interrupted by SIGTERM' in capsys.readouterr().err
+    with np.load(out) as npz:
+        assert len(npz['t']) == 3 * simulate.CHUNK_ROWS
+        np.testing.assert_array_equal(npz['t'], np.arange(3 * simulate.CHUNK_ROWS) * 1e-3)
+    assert [p.name for p in tmp_path.iterdir()] == ['stopped.npz']

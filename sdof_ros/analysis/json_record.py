@@ -16,8 +16,12 @@
 """The one way the analysis results become JSON objects."""
 
 from dataclasses import asdict
+import json
+import math
 
-__all__ = ['JsonRecord']
+from sdof_ros.physics.characteristics import format_number
+
+__all__ = ['json_text', 'JsonRecord']
 
 
 class JsonRecord:
@@ -38,3 +42,35 @@ class JsonRecord:
 
         """
         return asdict(self)
+
+
+def json_text(document, indent=2):
+    """
+    Return the text of a --json object, with no NaN or Infinity in it.
+
+    Parameters
+    ----------
+    document : dict
+        Plain numbers, strings, None, and lists, tuples and dicts of them.
+    indent : int or None
+        As for json.dumps.
+
+    Returns
+    -------
+    str
+        The document as strict JSON: a float that is not finite is written as
+        the string 'undefined' (as format_number, and /diagnostics, write it), None as null.
+
+    """
+    return json.dumps(_finite(document), indent=indent, allow_nan=False)
+
+
+def _finite(value):
+    # NaN and Infinity are not JSON; most parsers other than Python's refuse them.
+    if isinstance(value, float) and not math.isfinite(value):
+        return format_number(value)
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(item) for item in value]
+    return value

@@ -23,7 +23,6 @@ table and, through :meth:`AnalysisReport.as_dict`, as its --json object.
 from dataclasses import dataclass
 from dataclasses import fields
 from dataclasses import replace
-import json
 import math
 from typing import Optional, Tuple
 
@@ -43,6 +42,7 @@ from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import free_segment
 from sdof_ros.analysis.identification import IdentificationError
 from sdof_ros.analysis.identification import sample_time
+from sdof_ros.analysis.json_record import json_text
 from sdof_ros.analysis.json_record import JsonRecord
 from sdof_ros.interface.names import MODEL_STATUS_PREFIX
 from sdof_ros.physics.characteristics import Characteristics
@@ -499,10 +499,11 @@ class AnalysisReport:
         Returns
         -------
         str
-            :meth:`as_dict` as JSON, null for None.
+            :meth:`as_dict` as strict JSON (json_record.json_text): null for None, and
+            'undefined' for a quantity that left double precision.
 
         """
-        return json.dumps(self.as_dict(), indent=indent)
+        return json_text(self.as_dict(), indent=indent)
 
 
 @dataclass

@@ -21,7 +21,7 @@ shared by every namespace, as ROS tools expect them.
 
 __all__ = [
     'absolute', 'CLOCK_TOPIC', 'DIAGNOSTICS_NODE', 'DIAGNOSTICS_TOPIC', 'FORCE_TOPIC',
-    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'MODEL_STATUS_PREFIX', 'NAMESPACED_TOPICS',
+    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'MARKERS_TOPIC', 'MODEL_STATUS_PREFIX', 'NAMESPACED_TOPICS',
     'OSCILLATOR_NODE', 'PAUSE_SERVICE', 'READOUT_NODE', 'REGIME_TOPIC', 'RESET_SERVICE',
     'STATE_TOPIC', 'TIMING_STATUS_SUFFIX',
 ]
@@ -34,6 +34,7 @@ STATE_TOPIC = 'sdof/state'          # sensor_msgs/JointState, out
 FORCE_TOPIC = 'sdof/force'          # std_msgs/Float64, in
 IMPULSE_TOPIC = 'sdof/impulse'      # std_msgs/Float64, in
 REGIME_TOPIC = 'sdof/regime'        # std_msgs/String, out, transient local
+MARKERS_TOPIC = 'sdof/markers'      # visualization_msgs/MarkerArray, out, at display_rate
 DIAGNOSTICS_TOPIC = '/diagnostics'  # diagnostic_msgs/DiagnosticArray, out
 CLOCK_TOPIC = '/clock'              # rosgraph_msgs/Clock, out with publish_clock
 

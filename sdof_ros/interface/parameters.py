@@ -37,8 +37,8 @@ from sdof_ros.physics.system import SdofSystem
 __all__ = [
     'check_oscillator', 'command_line_options', 'DIAGNOSTICS_PARAMETERS', 'excitation_from',
     'load_excitation_table', 'MAX_EVENTS_PER_STEP', 'MAX_HARMONICS', 'MAX_PHASE', 'MAX_RATE_HZ',
-    'MAX_SWEEP_STEPS', 'MIN_IMPULSE_PERIOD', 'MIN_REAL_TIME_FACTOR', 'OFFLINE_PARAMETERS',
-    'OSCILLATOR_PARAMETERS', 'peak_force', 'system_from',
+    'MAX_STEP_ANGLE', 'MAX_SWEEP_STEPS', 'MIN_IMPULSE_PERIOD', 'MIN_REAL_TIME_FACTOR',
+    'OFFLINE_PARAMETERS', 'OSCILLATOR_PARAMETERS', 'peak_force', 'system_from',
 ]
 
 MAX_RATE_HZ = 100000.0
@@ -51,6 +51,10 @@ MAX_PHASE = 1e6  # rad
 # Each event (an impulse, a table sample, a sweep's switch) splits a step; this many at most.
 MAX_EVENTS_PER_STEP = 100
 MAX_SWEEP_STEPS = 1000
+# Rounding a step's transition changes an oscillation's amplitude by about 1e-16 of the angle
+# it turns through in the step, every step: at this angle about 1e-11 a step (measured); far
+# beyond it a passive system visibly gains or loses energy (and the samples only alias).
+MAX_STEP_ANGLE = 1e4  # rad
 
 
 def _at_most_max_harmonics(values):
@@ -64,6 +68,13 @@ def _zero_or_at_least(smallest):
 
 def _one_of(choices):
     return lambda value: None if value in choices else f'not one of {", ".join(choices)}'
+
+
+def _frame_id(value):
+    # tf2 refuses frame ids with a leading slash, which ROS 1 allowed.
+    if not value:
+        return 'empty'
+    return 'starts with /' if value.startswith('/') else None
 
 
 _COEFFICIENTS = (
@@ -196,6 +207,21 @@ OSCILLATOR_PARAMETERS = _COEFFICIENTS + (
                   'Model file (YAML) reduced to mass, stiffness and damping at start-up and '
                   'each time this is set, winning over those given with it; a bare name such '
                   'as lever.yaml finds an installed example; empty: none'),
+    # Above a viewer's frame rate markers only cost time. The arrow's scale is bounded so that
+    # its length stays finite (RViz refuses a marker with an infinity) for any force within
+    # force_limit's default.
+    ParameterSpec('display_rate', 30.0,
+                  'Rate of sdof/markers, each showing one sdof/state message (every '
+                  'round(rate / display_rate)-th, so never more often than rate, and every '
+                  'one when display_rate >= rate); 0: no markers', unit='Hz', minimum=0.0,
+                  maximum=1000.0),
+    ParameterSpec('frame_id', 'sdof_base',
+                  'Frame of the markers: the base link of urdf/sdof.urdf, whose joint '
+                  'robot_state_publisher moves from sdof/state',
+                  rule=_frame_id, rule_text='not empty, no leading /'),
+    ParameterSpec('force_arrow_scale', 0.01,
+                  "Length of the force's arrow in sdof/markers per unit of the external force",
+                  unit='m/N or m/(N*m)', minimum=0.0, maximum=1e6),
 )
 
 _FORCE_LIMIT = next(spec for spec in OSCILLATOR_PARAMETERS if spec.name == 'force_limit')
@@ -427,7 +453,8 @@ def check_oscillator(values, table=None):
     -------
     str or None
         Why the excitation cannot be built (or its force overflows on this system), or
-        why one step overflows.
+        why one step overflows or turns the damped oscillation or the excitation through
+        more than MAX_STEP_ANGLE.
 
     """
     system = system_from(values)
@@ -450,9 +477,21 @@ def check_oscillator(values, table=None):
     if limit is not None and not abs(values['initial_position']) <= limit:
         return (f'initial_position {values["initial_position"]!r} is beyond state_limit '
                 f'{limit!r} (m or rad)')
-    phi, gamma = discretize(system, 1.0 / values['rate'])
+    # Overflow is the answer looked for here, not a warning to print.
+    with np.errstate(over='ignore', invalid='ignore'):
+        phi, gamma = discretize(system, 1.0 / values['rate'])
     if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(gamma))):
         return (f'mass {system.mass!r}, stiffness {system.stiffness!r}, damping '
                 f'{system.damping!r} at rate {values["rate"]!r} Hz overflow one step '
                 f'(|k/m|*dt^2 or |c/m|*dt too large for double precision)')
+    dt = 1.0 / values['rate']
+    damped = float(np.max(np.abs(np.linalg.eigvals(system.state_matrix()).imag)))
+    fastest = max((n for n, _, _ in excitation.fourier_terms(system)), default=0) * (
+        max(excitation.sweep_start, excitation.sweep_stop) if excitation.kind == 'sweep'
+        else excitation.frequency)
+    for what, omega in (('the damped oscillation', damped),
+                        ('the excitation', 2.0 * math.pi * fastest)):
+        if not omega * dt <= MAX_STEP_ANGLE:
+            return (f'at rate {values["rate"]!r} Hz {what} turns {omega * dt!r} rad per step, '
+                    f'more than {MAX_STEP_ANGLE:g} (rounding would change its amplitude)')
     return None

@@ -46,6 +46,7 @@ from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import MODEL_STATUS_PREFIX
 from sdof_ros.interface.names import REGIME_TOPIC
 from sdof_ros.interface.names import STATE_TOPIC
+from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
 from sdof_ros.interface.parameters import DIAGNOSTICS_PARAMETERS
 from sdof_ros.interface.parameters import excitation_from
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
@@ -75,6 +76,12 @@ STATE_QOS = QoSProfile(depth=5000, reliability=ReliabilityPolicy.BEST_EFFORT)
 DRAIN_PERIOD = 0.05  # s
 # With no sample for this long the stream has stopped: nothing is identified from it.
 STREAM_TIMEOUT = 2.0  # s
+# An oscillator reports its timing on /diagnostics once a second, paused or not: after this
+# long without one it is gone (killed, frozen) and reported STALE, so within 2 s of its end.
+# (assessment.LEVEL_RULES says it in words for the README.)
+HEARTBEAT_TIMEOUT = 1.7  # s
+# A parameter request to a node that died is never answered: another may go after this long.
+REQUEST_TIMEOUT = 0.5  # s
 _STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in '<>'}
 _COUNT = {order: struct.Struct(order + 'I') for order in '<>'}
 _DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
@@ -169,12 +176,18 @@ class Target:
         self.name = name
         self.regime_publisher = regime_publisher
         self.values = dict(values or {})
+        # Parameter events alone may bring some of the followed values and not yet others
+        # (the excitation's frequency after its type): nothing is assessed before one whole
+        # GetParameters answer, which standalone values need not wait for.
+        self.read_whole = values is not None
         self.assessment = None
         self.last_regime = None
         self.last_sample_at = None   # monotonic s of the last sample of its state stream
         self.client = None
         self.poll_timer = None
-        self.request_in_flight = False
+        self.request_sent_at = None  # monotonic s of the request awaiting its answer
+        self.heartbeat_timer = None  # runs from its first timing report on
+        self.lost_for = None        # s of silence that made it lost, until it answers again
         self.updated_since_request = set()
         self.changed_by_event = False
         self.window = None          # StateWindow of the identified motion, if one is followed
@@ -183,8 +196,8 @@ class Target:
         self.model_key = None       # the coefficients and rate the window's motion is of
 
     def known(self):
-        """Return whether mass, stiffness and damping are all known."""
-        return all(name in self.values for name in COEFFICIENTS)
+        """Return whether the target was read whole and its coefficients are known."""
+        return self.read_whole and all(name in self.values for name in COEFFICIENTS)
 
     def excitation(self):
         """Return the target's Excitation, or None while it is not known or not usable."""
@@ -252,6 +265,7 @@ class Diagnostics(Node):
             # callbacks: updating once per event keeps an atomic change of several
             # parameters from being reported half applied.
             self._parameter_events.add_parameter_event_callback(self._on_event_handled)
+            self.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_diagnostics, 10)
         self._follow_states(values)
         self.create_timer(PUBLISH_PERIOD, self._tick)
         self._update()
@@ -274,6 +288,35 @@ class Diagnostics(Node):
         target.client = AsyncParameterClient(self, target.name)
         target.poll_timer = self.create_timer(0.1, partial(self._request_parameters, target))
         return target
+
+    def _on_diagnostics(self, array):
+        """Take a target's timing report as a sign of life."""
+        for status in array.status:
+            if not status.name.endswith(TIMING_STATUS_SUFFIX):
+                continue
+            for target in self.targets:
+                if status.hardware_id != target.name:
+                    continue
+                if target.heartbeat_timer is None:
+                    target.heartbeat_timer = self.create_timer(
+                        HEARTBEAT_TIMEOUT, partial(self._on_silence, target))
+                else:
+                    target.heartbeat_timer.reset()
+
+    def _on_silence(self, target):
+        """Report a target that stopped reporting as STALE, and read it again when back."""
+        target.heartbeat_timer.cancel()
+        target.lost_for = HEARTBEAT_TIMEOUT
+        # What it had is not what a restarted node has: read everything again.
+        target.values.clear()
+        target.read_whole = False
+        target.assessment = None
+        target.request_sent_at = None
+        target.poll_timer.reset()
+        self.get_logger().warning(
+            f'{target.name}: no timing report for {HEARTBEAT_TIMEOUT:g} s: reported STALE '
+            'until it answers again')
+        self.publish()
 
     def _follow_states(self, values):
         """Subscribe each target's JointState stream: state_topic, else its sdof/state."""
@@ -363,23 +406,31 @@ class Diagnostics(Node):
 
     def _request_parameters(self, target):
         # Polled rather than blocking in wait_for_services, so the executor stays free.
-        if target.request_in_flight or not target.client.services_are_ready():
+        now = time.monotonic()
+        if target.request_sent_at is not None and now - target.request_sent_at < REQUEST_TIMEOUT:
             return
-        target.request_in_flight = True
+        if not target.client.services_are_ready():
+            return
+        target.request_sent_at = now
         target.updated_since_request = set()
         future = target.client.get_parameters(list(FOLLOWED))
         future.add_done_callback(partial(self._on_parameters_read, target))
 
     def _on_parameters_read(self, target, future):
-        target.request_in_flight = False
+        target.request_sent_at = None
         response = future.result()
         if response is None or len(response.values) != len(FOLLOWED):
             return
+        # An answer is a sign of life: a lost target is back, with what it answered.
+        target.lost_for = None
+        if target.heartbeat_timer is not None:
+            target.heartbeat_timer.reset()
         for name, message in zip(FOLLOWED, response.values):
             value = _value_from(name, message)
             # A change seen on /parameter_events while the request was out is newer.
             if value is not None and name not in target.updated_since_request:
                 target.values[name] = value
+        target.read_whole = True
         if target.known():
             target.poll_timer.cancel()
         self._update()
@@ -453,6 +504,11 @@ class Diagnostics(Node):
         status = DiagnosticStatus(name=MODEL_STATUS_PREFIX + target.name,
                                   hardware_id=target.name)
         found = target.assessment
+        if target.lost_for is not None:
+            status.level = DiagnosticStatus.STALE
+            status.message = (f'no timing report from {target.name} for {target.lost_for:g} s: '
+                              'not running?')
+            return status
         if found is None:
             status.level = DiagnosticStatus.STALE
             status.message = f'waiting for the parameters of {target.name}'

@@ -14,10 +14,9 @@
 
 """The oscillator node: integrates the equivalent SDOF model and publishes its state."""
 
+import collections
 import math
-import sys
 import threading
-import time
 import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -29,11 +28,14 @@ from rclpy.qos import QoSProfile
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
 
+from sdof_ros.display.scene import decimation
+from sdof_ros.display.scene import LINEAR
 from sdof_ros.interface.model_files import resolve_model_path
 from sdof_ros.interface.names import CLOCK_TOPIC
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import FORCE_TOPIC
 from sdof_ros.interface.names import IMPULSE_TOPIC
+from sdof_ros.interface.names import MARKERS_TOPIC
 from sdof_ros.interface.names import OSCILLATOR_NODE
 from sdof_ros.interface.names import PAUSE_SERVICE
 from sdof_ros.interface.names import RESET_SERVICE
@@ -44,9 +46,11 @@ from sdof_ros.interface.parameters import excitation_from
 from sdof_ros.interface.parameters import load_excitation_table
 from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.interface.parameters import system_from
+from sdof_ros.nodes.markers import MarkerBuilder
 from sdof_ros.nodes.parameter_gate import ParameterGate
 from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.nodes.state_message import StateSerializer
+from sdof_ros.physics.characteristics import characterize
 from sdof_ros.physics.characteristics import format_number
 from sdof_ros.physics.equivalent import load_model
 from sdof_ros.physics.equivalent import ModelError
@@ -55,19 +59,20 @@ from sdof_ros.physics.integrator import ExactIntegrator
 from sdof_ros.realtime.clock import SimulationClock
 from sdof_ros.realtime.force_hold import ExternalForce
 from sdof_ros.realtime.stepper import Stepper
+from sdof_ros.realtime.stepping_thread import SteppingThread
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
 
 # Catching up more steps than this in one burst gets a throttled warning.
 LATE_STEPS_WARNING = 10
 TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
-# Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
-# thread must not wait that long behind an executor callback at its deadline.
-SWITCH_INTERVAL = 1e-4  # s
 # What _check leaves for the change it accepted when that change reads no table.
 _KEEP_TABLE = object()
+# sdof/markers states waiting for the executor; beyond this the oldest are dropped.
+MAX_QUEUED_MARKERS = 100
 
 
 class Oscillator(Node):
@@ -139,17 +144,28 @@ class Oscillator(Node):
         self.create_timer(TIMING_PERIOD, self._publish_timing)
         self.create_service(Trigger, RESET_SERVICE, self._on_reset)
         self.create_service(SetBool, PAUSE_SERVICE, self._on_pause)
-        self._stop_event = threading.Event()
-        # Set whenever the pacing changes, so a thread asleep until an old deadline wakes.
-        self._wake = threading.Event()
-        self._thread = threading.Thread(target=self._run, name='sdof_stepper', daemon=True)
-        self._previous_switch_interval = None
+        # Its own stepping thread, unless share_stepping gives it one with other oscillators.
+        self._stepping = SteppingThread([self])
         self._paused_by_request = False
         self._state_limit = values['state_limit']
         # Simulation time (s since start or reset) at which the motion passed state_limit.
         self._diverged_at = None
         # Why the stepping thread failed, if it ever does: the process then exits non-zero.
         self.failure = None
+        # sdof/markers: the stepping thread queues every Nth state's stamp, q and force and
+        # wakes the executor, which builds and publishes the arrays (some 0.5 ms of Python each
+        # that would otherwise delay a step). Queued, not only the latest, so that a burst of
+        # steps caught up after a stall still shows every Nth state.
+        self._coordinate = LINEAR
+        self._regime = characterize(system_from(values)).regime
+        self._display_every = decimation(values['rate'], values['display_rate'])
+        self._display_countdown = 0
+        self._marker_states = collections.deque(maxlen=MAX_QUEUED_MARKERS)
+        self._markers = MarkerBuilder(values['frame_id'])
+        self._markers_publisher = self.create_publisher(
+            MarkerArray, MARKERS_TOPIC, 10,
+            qos_overriding_options=QoSOverridingOptions.with_default_policies())
+        self._markers_due = self.create_guard_condition(self._publish_markers)
         if self._pending_model is not None:
             self._apply_model()
 
@@ -157,21 +173,59 @@ class Oscillator(Node):
         """
         Start stepping: the first message carries the initial condition at t_0.
 
-        The process's GIL switch interval is SWITCH_INTERVAL while the stepping runs.
+        The process's GIL switch interval is realtime.stepping_thread.SWITCH_INTERVAL while
+        the stepping runs. With a shared stepping thread, the first start starts it for all.
         """
-        self._previous_switch_interval = sys.getswitchinterval()
-        sys.setswitchinterval(SWITCH_INTERVAL)
-        self._thread.start()
+        self._stepping.start()
 
     def stop(self):
-        """Stop stepping, wait for the stepping thread and restore the GIL switch interval."""
-        self._stop_event.set()
-        self._wake.set()
-        if self._thread.is_alive():
-            self._thread.join()
-        if self._previous_switch_interval is not None:
-            sys.setswitchinterval(self._previous_switch_interval)
-            self._previous_switch_interval = None
+        """Stop stepping (with a shared thread, all of its oscillators) and wait for it."""
+        self._stepping.stop()
+
+    @property
+    def _wake(self):
+        return self._stepping.wake
+
+    def begin_stepping(self):
+        """Publish the initial condition at t_0 and start the pacing; on the stepping thread."""
+        with self._lock:
+            self._stepper.restart()
+            self._publish(self._sim_clock.stamp_ns())
+
+    def step_due(self):
+        """
+        Run the steps that are due; on the stepping thread.
+
+        Returns
+        -------
+        float
+            Seconds until the next deadline (<= 0: one has passed; 0 when running flat out).
+
+        """
+        with self._lock:
+            stepper = self._stepper
+            due = stepper.run_due()
+            wait = stepper.wait_time()
+            caught_up = due > LATE_STEPS_WARNING and stepper.paced
+        if caught_up:
+            self.get_logger().warning(
+                f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
+                throttle_duration_sec=5.0)
+        return wait
+
+    def stepping_failed(self, error):
+        """
+        Report the exception that ended the stepping, and end the process; on that thread.
+
+        Parameters
+        ----------
+        error : Exception
+            What step_due or begin_stepping raised.
+
+        """
+        if self._stepping.stopping or not self.context.ok():
+            return   # the context shut down under us on Ctrl-C
+        self._fail(error)
 
     def _check(self, values, names):
         # A model file or force table being set is read here, so that a bad one is rejected
@@ -184,7 +238,7 @@ class Oscillator(Node):
             try:
                 model = load_model(resolve_model_path(values['model_file']))
             except ModelError as error:
-                return str(error)
+                return f'model_file: {error}'
             values = {**values, 'mass': model.mass, 'stiffness': model.stiffness,
                       'damping': model.damping}
         table = self._table
@@ -196,7 +250,7 @@ class Oscillator(Node):
             try:
                 table = load_excitation_table(values['excitation.table'])
             except ForceTableError as error:
-                return str(error)
+                return f'excitation.table: {error}'
         reason = check_oscillator(values, table)
         if reason is None:
             self._pending_model = model
@@ -212,6 +266,7 @@ class Oscillator(Node):
     def _apply_model(self):
         # Through set_parameters, so /parameter_events tells the diagnostics node as well.
         model, self._pending_model = self._pending_model, None
+        self._coordinate = model.coordinate
         self.get_logger().info(
             f'model {model.name!r}: m_eq = {model.mass:g} {model.units["mass"]}, k_eq = '
             f'{model.stiffness:g} {model.units["stiffness"]}, c_eq = {model.damping:g} '
@@ -270,7 +325,20 @@ class Oscillator(Node):
         if self._pending_model is not None and 'model_file' in changed:
             self._apply_model()
         values = self._gate.values
+        if 'model_file' in changed and not values['model_file']:
+            self._coordinate = LINEAR
+        if changed.keys() & {'mass', 'stiffness', 'damping'}:
+            self._regime = characterize(system_from(values)).regime
+        self._markers.frame_id = values['frame_id']
         with self._lock:
+            if changed.keys() & {'rate', 'display_rate'}:
+                display_every = decimation(values['rate'], values['display_rate'])
+                if not display_every and self._display_every:
+                    # Off: a viewer would otherwise keep showing the last state.
+                    self._marker_states.clear()
+                    self._markers_publisher.publish(self._markers.clear(
+                        *divmod(self._sim_clock.stamp_ns(), 1_000_000_000)))
+                self._display_every, self._display_countdown = display_every, 0
             if 'joint_name' in changed:
                 self._state_serializer = StateSerializer(values['joint_name'])
             if changed.keys() & {'mass', 'stiffness', 'damping', 'rate'}:
@@ -296,6 +364,15 @@ class Oscillator(Node):
             f'cannot keep {self._sim_clock.rate_hz:g} Hz at real_time_factor '
             f'{self._stepper.real_time_factor:g}: the simulation fell {backlog_s:.3f} s '
             f'behind the wall clock', throttle_duration_sec=5.0)
+
+    def _publish_markers(self):
+        # On the executor thread, as are parameter changes: coordinate, regime, frame and
+        # scale cannot change under it.
+        states, scale = self._marker_states, self._gate.values['force_arrow_scale']
+        while states and self._display_every:
+            seconds, nanoseconds, position, force = states.popleft()
+            self._markers_publisher.publish(self._markers.build(
+                seconds, nanoseconds, self._coordinate, position, force, scale, self._regime))
 
     def _publish_timing(self):
         """Report on /diagnostics the step rate achieved over the last window."""
@@ -372,15 +449,6 @@ class Oscillator(Node):
             f'{self._state_limit:g} (m or rad); the last state published is the last inside '
             'it; call sdof/reset (after changing the parameters) to go on')
 
-    def _run(self):
-        stepper = self._stepper
-        try:
-            self._step_until_stopped(stepper)
-        except Exception as error:  # noqa: B902 - whatever stops the stepping must be told
-            if self._stop_event.is_set() or not self.context.ok():
-                return   # the context shut down under us on Ctrl-C
-            self._fail(error)
-
     def _fail(self, error):
         # A node whose stepping died must not go on answering as if it ran: say so, then end
         # the process with a non-zero status (see runner.run_nodes).
@@ -393,25 +461,6 @@ class Oscillator(Node):
         finally:
             self.context.try_shutdown()
 
-    def _step_until_stopped(self, stepper):
-        with self._lock:
-            stepper.restart()
-            self._publish(self._sim_clock.stamp_ns())
-        while not self._stop_event.is_set():
-            with self._lock:
-                due = stepper.run_due()
-                wait = stepper.wait_time()
-                caught_up = due > LATE_STEPS_WARNING and stepper.paced
-            if caught_up:
-                self.get_logger().warning(
-                    f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
-                    throttle_duration_sec=5.0)
-            if wait > 0.0:
-                self._wake.wait(wait)
-                self._wake.clear()
-            else:
-                time.sleep(0)  # running flat out: let the executor thread have the GIL
-
     def _publish(self, stamp_ns):
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
         position, velocity = self._integrator.position, self._integrator.velocity
@@ -419,10 +468,33 @@ class Oscillator(Node):
         effort = self._integrator.excitation_force() + self._topic_force
         self._state_publisher.publish(self._state_serializer.serialize(
             seconds, nanoseconds, position, velocity, effort))
+        if self._display_every:
+            if self._display_countdown > 1:
+                self._display_countdown -= 1
+            # Unless nobody looks: an array, even waking the executor, costs more than a step.
+            elif self._markers_publisher.get_subscription_count():
+                self._display_countdown = self._display_every
+                self._marker_states.append((seconds, nanoseconds, position, effort))
+                self._markers_due.trigger()
         if self._clock_publisher is not None and self._gate.values['publish_clock']:
             clock = self._clock_message.clock
             clock.sec, clock.nanosec = seconds, nanoseconds
             self._clock_publisher.publish(self._clock_message)
+
+
+def share_stepping(oscillators):
+    """
+    Step several oscillators of one process on one thread, each at its own rate.
+
+    Parameters
+    ----------
+    oscillators : sequence of Oscillator
+        Not started yet; start() of any of them then starts the shared thread.
+
+    """
+    shared = SteppingThread(oscillators)
+    for oscillator in oscillators:
+        oscillator._stepping = shared
 
 
 def main(args=None):

@@ -117,9 +117,13 @@ class ParameterGate:
         reason = self._check_all(values, set(values)) if self._check_all else None
         if reason is not None:
             raise ParameterStartupError(reason)
+        self._types = {}
         for name, spec in self._specs.items():
-            self._node.declare_parameter(
-                name, values[name], descriptor_for(spec), ignore_override=True)
+            descriptor = descriptor_for(spec)
+            self._node.declare_parameter(name, values[name], descriptor, ignore_override=True)
+            # An empty list alone would be taken for a byte array, which the declared type
+            # then refuses without naming the parameter.
+            self._types[name] = Parameter.Type(descriptor.type)
         return values
 
     def _judge(self, proposed):
@@ -138,10 +142,13 @@ class ParameterGate:
         reason = self._judge(proposed)
         if reason is not None:
             self._pending_rejection = reason
-            return [Parameter(p.name, value=self.values[p.name]) if p.name in proposed else p
+            return [self._typed(p.name, self.values[p.name]) if p.name in proposed else p
                     for p in parameters]
-        return [Parameter(p.name, value=proposed[p.name]) if p.name in proposed else p
+        return [self._typed(p.name, proposed[p.name]) if p.name in proposed else p
                 for p in parameters]
+
+    def _typed(self, name, value):
+        return Parameter(name, self._types[name], value)
 
     def _on_set(self, parameters):
         reason, self._pending_rejection = self._pending_rejection, None

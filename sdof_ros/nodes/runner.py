@@ -14,12 +14,14 @@
 
 """The run-a-node main loop shared by the executables."""
 
+import re
 import signal
 import sys
 import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.signals import get_current_signal_handlers_options
 from rclpy.signals import SignalHandlerOptions
 from rclpy.signals import uninstall_signal_handlers
@@ -60,7 +62,13 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
         # Made before the nodes, so that an early Ctrl-C rarely lands inside its constructor:
         # an executor interrupted half way complains again when it is collected.
         executor = executor or rclpy.executors.SingleThreadedExecutor()
-        nodes = make_nodes()
+        try:
+            nodes = make_nodes()
+        except rclpy_implementation.RCLError as error:
+            # The middleware refused the node (security asked of a build without it, a
+            # malformed enclave or name): its reason, not a traceback.
+            print(f'error: {_one_line(error)}', file=sys.stderr)
+            return 1
         for node in nodes:
             executor.add_node(node)
         if on_start is not None:
@@ -101,6 +109,12 @@ def run_nodes(make_nodes, args=None, executor=None, on_start=None):
 
 
 _interrupted = threading.Event()
+
+
+def _one_line(error):
+    """Return an rcl error's text on one line, without its C source locations."""
+    text = re.sub(r', at \S+:\d+', '', str(error))
+    return '; '.join(line.strip() for line in text.splitlines() if line.strip())
 
 
 def _on_first_interrupt(signum, frame):

@@ -48,7 +48,9 @@ LEVEL_RULES = (
              'mismatch)'),
     ('ERROR', 'unstable; or undamped and driven at its natural frequency (unbounded growth); '
               'or fewer than 2 samples per period (the published signal aliases)'),
-    ('STALE', "the target's mass, stiffness and damping are not known yet"),
+    ('STALE', "the target's mass, stiffness and damping are not known yet; or an oscillator "
+              'target sent no timing report for 1.7 s (killed or frozen), until it answers '
+              'again'),
 )
 
 _STABILITY_LEVELS = {ASYMPTOTICALLY_STABLE: OK, MARGINALLY_STABLE: WARN}

@@ -12,17 +12,27 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Offline simulation: the oscillator's exact steps without a ROS graph, as fast as possible."""
+"""
+Offline simulation: the oscillator's exact steps without a ROS graph, as fast as possible.
+
+exact_response and response_chunks compute the rows in blocks of matrix products between the
+excitation's events (:mod:`sdof_ros.physics.recurrence`); stepped_response steps
+ExactIntegrator once per row, the reference the blocks are checked against.
+"""
 
 import math
 
 import numpy as np
 
+from sdof_ros.physics.excitation import NO_EXCITATION
 from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.recurrence import BlockResponse
 
-__all__ = ['exact_response', 'RESPONSE_COLUMNS']
+__all__ = ['exact_response', 'response_chunks', 'RESPONSE_COLUMNS', 'stepped_response']
 
 RESPONSE_COLUMNS = ('t', 'x', 'v', 'a', 'f', 'kinetic', 'potential', 'dissipated', 'input_work')
+# Rows per chunk of response_chunks: 4.5 MiB of doubles.
+CHUNK_ROWS = 2 ** 16
 
 
 def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=None,
@@ -31,7 +41,8 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
     Return the response at t_k = k dt, k = 0..steps, one row per instant.
 
     The steps are the oscillator node's: ExactIntegrator under the built-in excitation, with no
-    external force.
+    external force. Between the excitation's events they are computed as blocks of matrix
+    products (sdof_ros.physics.recurrence), equal to stepped_response's rows up to rounding.
 
     Parameters
     ----------
@@ -66,6 +77,8 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
     ------
     ValueError
         If dt is not > 0.
+    MemoryError
+        If steps + 1 rows do not fit in memory; response_chunks needs only a chunk.
 
     Examples
     --------
@@ -75,6 +88,85 @@ def exact_response(system, dt, steps, position=0.0, velocity=0.0, excitation=Non
     (301, 9)
     >>> energy = rows[:, 5] + rows[:, 6] + rows[:, 7] - rows[:, 8]
     >>> bool(abs(energy - 0.5).max() < 1e-12)
+    True
+
+    """
+    rows = np.empty((len(RESPONSE_COLUMNS), steps + 1)).T   # each column contiguous
+    response = BlockResponse(system, dt, steps, position, velocity,
+                             NO_EXCITATION if excitation is None else excitation, state_limit)
+    done = 0
+    while not response.finished:
+        done += response.fill(rows[done:])
+    return rows[:done]
+
+
+def response_chunks(system, dt, steps, position=0.0, velocity=0.0, excitation=None,
+                    state_limit=math.inf, chunk_rows=CHUNK_ROWS):
+    """
+    Yield exact_response's rows in consecutive arrays, in bounded memory.
+
+    Parameters
+    ----------
+    system, dt, steps, position, velocity, excitation, state_limit
+        As exact_response's.
+    chunk_rows : int
+        The most rows per array, >= 1.
+
+    Yields
+    ------
+    ndarray, shape (rows, len(RESPONSE_COLUMNS))
+        The next rows, 1 <= rows <= chunk_rows, a new array each time; together exactly
+        exact_response's rows (fewer than steps + 1 if the state leaves state_limit).
+
+    Raises
+    ------
+    ValueError
+        If dt is not > 0 or chunk_rows < 1.
+
+    Examples
+    --------
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> chunks = response_chunks(SdofSystem(1.0, 100.0, 2.0), 0.01, 250, 0.1, chunk_rows=100)
+    >>> [len(chunk) for chunk in chunks]
+    [100, 100, 51]
+
+    """
+    if not chunk_rows >= 1:
+        raise ValueError(f'chunk_rows must be >= 1, got {chunk_rows!r}')
+    response = BlockResponse(system, dt, steps, position, velocity,
+                             NO_EXCITATION if excitation is None else excitation, state_limit)
+    while not response.finished:
+        chunk = np.empty((min(chunk_rows, steps + 1 - response.rows_done),
+                          len(RESPONSE_COLUMNS)))
+        done = response.fill(chunk)
+        if done:
+            yield chunk[:done]
+
+
+def stepped_response(system, dt, steps, position=0.0, velocity=0.0, excitation=None,
+                     state_limit=math.inf):
+    """
+    Return exact_response's rows computed one ExactIntegrator step per row.
+
+    The reference that the blocks of exact_response are checked against, at the integrator's
+    speed (tens of microseconds a step).
+
+    Parameters
+    ----------
+    system, dt, steps, position, velocity, excitation, state_limit
+        As exact_response's.
+
+    Returns
+    -------
+    ndarray, shape (steps + 1, len(RESPONSE_COLUMNS))
+        As exact_response's (fewer rows if the state leaves state_limit).
+
+    Examples
+    --------
+    >>> from sdof_ros.physics.system import SdofSystem
+    >>> system = SdofSystem(1.0, 100.0, 2.0)
+    >>> stepped = stepped_response(system, dt=0.01, steps=300, position=0.1)
+    >>> bool(np.allclose(stepped, exact_response(system, 0.01, 300, 0.1), rtol=0, atol=1e-13))
     True
 
     """

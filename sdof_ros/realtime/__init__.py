@@ -19,6 +19,8 @@ Real-time stepping without rclpy.
   (drift-free deadlines).
 - :mod:`sdof_ros.realtime.stepper`: the paced stepping loop with its backlog policy and its
   timing statistics (TimingReport).
+- :mod:`sdof_ros.realtime.stepping_thread`: the thread that steps one or several such loops
+  (several oscillators of one process share one).
 - :mod:`sdof_ros.realtime.force_hold`: message screening, the held external force and the
   pending impulses.
 

@@ -158,9 +158,16 @@ class ExternalForce(HeldForce):
 
         """
         reason = force_rejection(value, self.force_limit)
-        if reason is None:
-            self.pending_impulse += value
-        return reason
+        if reason is not None:
+            return reason
+        total = self.pending_impulse + value
+        # Each within the limit, those of one step could still sum past it (and past the
+        # largest double).
+        if not abs(total) <= self.force_limit:
+            return (f'the impulses of this step would sum to {total:g}, beyond force_limit '
+                    f'{self.force_limit:g}')
+        self.pending_impulse = total
+        return None
 
     def take_impulse(self):
         """

@@ -19,9 +19,9 @@ The describe executable: reduce a model file and explain the reduction.
 """
 
 import argparse
-import json
 import sys
 
+from sdof_ros.analysis.json_record import json_text
 from sdof_ros.interface.model_files import resolve_model_path
 from sdof_ros.physics.characteristics import characterize
 from sdof_ros.physics.equivalent import load_model
@@ -146,7 +146,7 @@ def main(argv=None):
         return 1
     characteristics = characterize(model.system())
     if options.json:
-        print(json.dumps(summary(model, characteristics), indent=2))
+        print(json_text(summary(model, characteristics)))
     else:
         print(table(model, characteristics))
     return 0

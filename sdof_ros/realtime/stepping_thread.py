@@ -1,0 +1,112 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""One thread that steps one or several paced loops, sleeping until the earliest deadline."""
+
+import ctypes
+import sys
+import threading
+import time
+
+__all__ = ['SteppingThread', 'SWITCH_INTERVAL']
+
+# Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
+# thread must not wait that long behind an executor callback at its deadline.
+SWITCH_INTERVAL = 1e-4  # s
+
+
+class SteppingThread:
+    """
+    A thread that steps its members in turn, then sleeps until the earliest of their deadlines.
+
+    One thread serves one oscillator, or several in one process (each a node of its own, at
+    any rates): a thread each would cost a wake-up and a GIL hand-over each per step. A member
+    offers three methods, all called on this thread:
+
+    - ``begin_stepping()``: once, before the first step;
+    - ``step_due()``: run what is due, return the seconds until its next deadline (0 when it
+      runs flat out);
+    - ``stepping_failed(error)``: the exception step_due raised; the thread then ends.
+
+    Parameters
+    ----------
+    members : sequence
+        The stepped objects.
+    name : str, optional
+        The thread's name (as /proc and debuggers show it).
+
+    """
+
+    def __init__(self, members, name='sdof_stepper'):
+        self._members = list(members)
+        self._name = name
+        # Set by a member whenever its pacing changes, so a thread asleep until an old
+        # deadline wakes at once.
+        self.wake = threading.Event()
+        self._stop = threading.Event()
+        self._thread = None
+        self._previous_switch_interval = None
+
+    @property
+    def stopping(self):
+        """Return whether stop() was called."""
+        return self._stop.is_set()
+
+    def start(self):
+        """Start the thread, once (later calls do nothing); the switch interval goes down."""
+        if self._thread is not None:
+            return
+        self._previous_switch_interval = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL)
+        self._thread = threading.Thread(target=self._run, name=self._name, daemon=True)
+        self._thread.start()
+
+    def stop(self):
+        """Stop the thread, wait for it and restore the switch interval (again: no-op)."""
+        self._stop.set()
+        self.wake.set()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join()
+        if self._previous_switch_interval is not None:
+            sys.setswitchinterval(self._previous_switch_interval)
+            self._previous_switch_interval = None
+
+    def _run(self):
+        _name_os_thread(self._name)
+        members = self._members
+        member = None
+        try:
+            for member in members:
+                member.begin_stepping()
+            while not self._stop.is_set():
+                wait = float('inf')
+                for member in members:
+                    wait = min(wait, member.step_due())
+                if wait > 0.0:
+                    self.wake.wait(wait)
+                    self.wake.clear()
+                else:
+                    time.sleep(0)  # flat out: let the executor thread have the GIL
+        except Exception as error:  # noqa: B902 - whatever stops the stepping must be told
+            member.stepping_failed(error)
+
+
+def _name_os_thread(name):
+    """Give the calling thread its name in the OS too, where `top -H` and /proc show it."""
+    # Python 3.11 names its threads for Python only. PR_SET_NAME (15), at most 15 bytes.
+    try:
+        # The process's own symbols include the C library's prctl.
+        ctypes.CDLL(None).prctl(15, name.encode()[:15], 0, 0, 0)
+    except (OSError, AttributeError, TypeError):
+        pass   # not Linux: the Python name is enough

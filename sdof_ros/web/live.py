@@ -1,0 +1,361 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+What the live page shows, worked out without rclpy or Bokeh.
+
+:class:`Trace` keeps the last seconds of the state stream, thinned to what a page can draw;
+:func:`parse_joint_state` reads a serialized sensor_msgs/JointState without building a
+message; :func:`pole_points`, :func:`stored_energy` and :func:`damping_for_ratio` are the
+model's quantities; :func:`model_summary` reads the diagnostics node's key-values.
+"""
+
+import math
+import struct
+import threading
+
+import numpy as np
+
+from sdof_ros.physics.characteristics import ASYMPTOTICALLY_STABLE
+from sdof_ros.physics.characteristics import characterize
+from sdof_ros.physics.characteristics import CRITICALLY_DAMPED
+from sdof_ros.physics.characteristics import MARGINALLY_STABLE
+from sdof_ros.physics.characteristics import NEGATIVE_STIFFNESS
+from sdof_ros.physics.characteristics import NEGATIVELY_DAMPED
+from sdof_ros.physics.characteristics import NO_RESTORING_FORCE
+from sdof_ros.physics.characteristics import OVERDAMPED
+from sdof_ros.physics.characteristics import UNDAMPED
+from sdof_ros.physics.characteristics import UNDERDAMPED
+from sdof_ros.physics.characteristics import UNSTABLE_DIVERGENCE
+from sdof_ros.physics.characteristics import UNSTABLE_FLUTTER
+from sdof_ros.physics.system import SdofSystem
+
+__all__ = [
+    'colour_of', 'COLUMNS', 'damping_for_ratio', 'MAX_POINTS_PER_SECOND', 'model_summary',
+    'parse_joint_state', 'pole_points', 'stored_energy', 'SUMMARY_KEYS', 'Trace',
+    'UNKNOWN_COLOUR', 'WINDOW',
+]
+
+WINDOW = 10.0  # s of motion on the page
+# A browser draws a few thousand points per line at 20+ frames/s without effort; 200 points/s
+# still puts 20 or more on each period of anything below 10 Hz, so the curves stay faithful.
+MAX_POINTS_PER_SECOND = 200.0
+COLUMNS = ('t', 'position', 'velocity', 'force', 'energy')
+
+# Green for a motion that settles, amber at the edge (critical damping, no decay), red for one
+# that grows; the same colours for the stability class.
+_COLOURS = {
+    UNDERDAMPED: '#2e7d32', OVERDAMPED: '#1565c0', CRITICALLY_DAMPED: '#f9a825',
+    UNDAMPED: '#ef6c00', NO_RESTORING_FORCE: '#ef6c00', NEGATIVELY_DAMPED: '#c62828',
+    NEGATIVE_STIFFNESS: '#c62828', ASYMPTOTICALLY_STABLE: '#2e7d32',
+    MARGINALLY_STABLE: '#ef6c00', UNSTABLE_FLUTTER: '#c62828', UNSTABLE_DIVERGENCE: '#c62828',
+}
+UNKNOWN_COLOUR = '#757575'
+
+# The key-values of the diagnostics node the page shows, model and observed side by side.
+SUMMARY_KEYS = ('regime', 'stability', 'natural_frequency', 'damping_ratio',
+                'observed_natural_frequency', 'observed_damping_ratio', 'observed_regime',
+                'model_mismatch')
+_TEXT_KEYS = ('regime', 'stability', 'observed_regime', 'model_mismatch')
+
+_UINT32 = {order: struct.Struct(order + 'I') for order in '<>'}
+_STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
+_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
+
+
+def colour_of(name):
+    """
+    Return the page's colour for a regime or a stability class.
+
+    Parameters
+    ----------
+    name : str or None
+        A regime or stability constant of sdof_ros.physics.characteristics.
+
+    Returns
+    -------
+    str
+        A CSS colour; UNKNOWN_COLOUR for anything else (not known yet).
+
+    """
+    return _COLOURS.get(name, UNKNOWN_COLOUR)
+
+
+def _aligned(offset, alignment):
+    # CDR aligns relative to the end of the 4-byte encapsulation header.
+    return 4 + (offset - 4 + alignment - 1) // alignment * alignment
+
+
+def _first_double(data, offset, order):
+    """Return (the first element of a sequence<double> or None, the offset past it)."""
+    offset = _aligned(offset, 4)
+    (count,) = _UINT32[order].unpack_from(data, offset)
+    offset += 4
+    if count == 0:
+        return None, offset
+    offset = _aligned(offset, 8)
+    (value,) = _DOUBLE[order].unpack_from(data, offset)
+    return value, offset + 8 * count
+
+
+def parse_joint_state(data):
+    """
+    Return (stamp in ns, position, velocity, effort) of the first joint of a JointState.
+
+    Parameters
+    ----------
+    data : bytes
+        The message serialized as CDR (what a raw subscription takes).
+
+    Returns
+    -------
+    tuple or None
+        None when the message has no position; a missing velocity or effort is 0.
+
+    Raises
+    ------
+    struct.error
+        If the bytes are not a JointState this parser understands.
+
+    """
+    order = '<' if data[1] & 1 else '>'
+    seconds, nanoseconds = _STAMP[order].unpack_from(data, 4)
+    (length,) = _UINT32[order].unpack_from(data, 12)
+    offset = _aligned(16 + length, 4)
+    (names,) = _UINT32[order].unpack_from(data, offset)
+    offset += 4
+    for _ in range(names):
+        offset = _aligned(offset, 4)
+        (length,) = _UINT32[order].unpack_from(data, offset)
+        offset += 4 + length
+    position, offset = _first_double(data, offset, order)
+    if position is None:
+        return None
+    velocity, offset = _first_double(data, offset, order)
+    effort, offset = _first_double(data, offset, order)
+    return (seconds * 1_000_000_000 + nanoseconds, position,
+            0.0 if velocity is None else velocity, 0.0 if effort is None else effort)
+
+
+def stored_energy(mass, stiffness, position, velocity):
+    """
+    Return the energy stored in the mass and the spring, 1/2 m v^2 + 1/2 k q^2.
+
+    Parameters
+    ----------
+    mass, stiffness : float
+        m and k of the model.
+    position, velocity : float or ndarray
+        q and dq/dt.
+
+    Returns
+    -------
+    float or ndarray
+        In J (the units of k q^2); negative stiffness stores negative energy.
+
+    """
+    return 0.5 * mass * np.square(velocity) + 0.5 * stiffness * np.square(position)
+
+
+def pole_points(mass, stiffness, damping):
+    """
+    Return the poles of the model in the s-plane, as the page plots them.
+
+    Parameters
+    ----------
+    mass, stiffness, damping : float
+        m, k and c.
+
+    Returns
+    -------
+    dict
+        'real' and 'imag': lists of the two roots of m s^2 + c s + k, in 1/s.
+
+    Raises
+    ------
+    ValueError
+        If the coefficients are not a system (mass not positive, not finite).
+
+    """
+    poles = characterize(SdofSystem(mass, stiffness, damping)).poles
+    return {'real': [pole.real for pole in poles], 'imag': [pole.imag for pole in poles]}
+
+
+def damping_for_ratio(ratio, mass, stiffness):
+    """
+    Return the damping c that gives a damping ratio, c = 2 zeta sqrt(k m).
+
+    Parameters
+    ----------
+    ratio : float
+        zeta.
+    mass, stiffness : float
+        m and k of the model, both > 0.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        If the ratio is not finite or the model has no damping ratio (k <= 0): the message is
+        the reason the page shows.
+
+    """
+    if not math.isfinite(ratio):
+        raise ValueError(f'damping ratio must be finite, got {ratio!r}')
+    if not (mass > 0.0 and stiffness > 0.0):
+        raise ValueError('a damping ratio needs mass > 0 and stiffness > 0 '
+                         f'(mass {mass!r}, stiffness {stiffness!r})')
+    return 2.0 * ratio * math.sqrt(stiffness * mass)
+
+
+def model_summary(pairs):
+    """
+    Return what the page shows of a diagnostics status's key-values.
+
+    Parameters
+    ----------
+    pairs : iterable of (str, str)
+        The key-values of the model status 'sdof: <oscillator>'.
+
+    Returns
+    -------
+    dict
+        SUMMARY_KEYS present: regime, stability, observed_regime and model_mismatch as text,
+        the others as float or None (where the status says 'undefined').
+
+    """
+    summary = {}
+    for key, value in pairs:
+        if key not in SUMMARY_KEYS:
+            continue
+        if key in _TEXT_KEYS:
+            summary[key] = value
+            continue
+        try:
+            number = float(value)
+        except ValueError:
+            number = None
+        summary[key] = number if number is not None and math.isfinite(number) else None
+    return summary
+
+
+class Trace:
+    """
+    The last seconds of the motion, at most MAX_POINTS_PER_SECOND of them a second.
+
+    Filled by one thread (the node's) and read by others (each page's): every method takes
+    the trace's lock. Each kept sample gets a sequence number, so that a page asks only for
+    what it has not drawn yet.
+
+    Parameters
+    ----------
+    window : float
+        Seconds kept, > 0.
+    points_per_second : float
+        Samples kept per second of stamps at most, > 0: a sample closer than
+        1 / points_per_second to the last one kept is skipped.
+
+    """
+
+    def __init__(self, window=WINDOW, points_per_second=MAX_POINTS_PER_SECOND):
+        if not (window > 0.0 and points_per_second > 0.0):
+            raise ValueError('window and points_per_second must be > 0')
+        self.window = float(window)
+        self.capacity = int(math.ceil(window * points_per_second)) + 1
+        self._spacing_ns = int(1e9 / points_per_second)
+        self._data = np.zeros((len(COLUMNS), self.capacity))
+        self._lock = threading.Lock()
+        self._count = 0           # samples kept since the trace (re)started
+        self._generation = 0      # how many times it started again
+        self._origin_ns = None    # the stamp of t = 0
+        self._last_ns = None
+
+    @property
+    def count(self):
+        """Return how many samples were kept since the trace (re)started."""
+        with self._lock:
+            return self._count
+
+    def clear(self):
+        """Forget the samples; the next one is t = 0 again."""
+        with self._lock:
+            self._restart()
+
+    def _restart(self):
+        self._count = 0
+        self._generation += 1
+        self._origin_ns = self._last_ns = None
+
+    def append(self, stamp_ns, position, velocity, force, energy):
+        """
+        Add a sample, unless it comes too soon after the last one kept.
+
+        Parameters
+        ----------
+        stamp_ns : int
+            Its stamp, ns; a stamp earlier than the last one kept (a clock that jumped back)
+            starts the trace again.
+        position, velocity, force, energy : float
+            q, dq/dt, the external force and the stored energy then.
+
+        Returns
+        -------
+        bool
+            Whether it was kept.
+
+        """
+        with self._lock:
+            if self._last_ns is not None and stamp_ns < self._last_ns:
+                self._restart()
+            if self._last_ns is not None and stamp_ns - self._last_ns < self._spacing_ns:
+                return False
+            if self._origin_ns is None:
+                self._origin_ns = stamp_ns
+            self._last_ns = stamp_ns
+            column = self._count % self.capacity
+            self._data[:, column] = ((stamp_ns - self._origin_ns) * 1e-9, position, velocity,
+                                     force, energy)
+            self._count += 1
+            return True
+
+    def since(self, token):
+        """
+        Return the samples kept since a reader last asked, oldest first.
+
+        Parameters
+        ----------
+        token : object or None
+            What the last call returned to this reader; None for everything.
+
+        Returns
+        -------
+        tuple
+            (data, token, complete): data is a dict of COLUMNS to lists, token the value to
+            pass next time, and complete True when data is the whole trace (the reader had
+            nothing, fell further behind than the trace holds, or the trace started again)
+            rather than the points to add.
+
+        """
+        with self._lock:
+            count = self._count
+            first = max(0, count - self.capacity)
+            complete = token is None or token[0] != self._generation or token[1] < first
+            start = first if complete else token[1]
+            columns = np.arange(start, count) % self.capacity
+            block = self._data[:, columns]
+            token = (self._generation, count)
+        return ({name: block[i].tolist() for i, name in enumerate(COLUMNS)}, token, complete)

@@ -1,0 +1,188 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The live page without a browser: its rclpy-free parts, the viewer node and its server."""
+
+import math
+from pathlib import Path
+import re
+import urllib.request
+
+import pytest
+
+from sdof_ros.physics.characteristics import CRITICALLY_DAMPED
+from sdof_ros.physics.characteristics import UNDERDAMPED
+from sdof_ros.web.live import colour_of
+from sdof_ros.web.live import damping_for_ratio
+from sdof_ros.web.live import model_summary
+from sdof_ros.web.live import parse_joint_state
+from sdof_ros.web.live import pole_points
+from sdof_ros.web.live import stored_energy
+from sdof_ros.web.live import Trace
+from sdof_ros.web.live import UNKNOWN_COLOUR
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULTS = str(ROOT / 'config' / 'default.yaml')
+TIMEOUT = 30.0
+
+
+@pytest.mark.parametrize('frame_id', ['', 'a', 'base_link', 'xyz'])
+@pytest.mark.parametrize('names', [['sdof'], ['j'], ['first joint', 'second']])
+@pytest.mark.parametrize('with_velocity', [True, False])
+def test_parse_joint_state_reads_what_rclpy_serialized(frame_id, names, with_velocity):
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    message = JointState(name=names, position=[0.25] * len(names),
+                         velocity=[-1.5] * len(names) if with_velocity else [],
+                         effort=[3.0] * len(names))
+    message.header.frame_id = frame_id
+    message.header.stamp.sec, message.header.stamp.nanosec = 1_700_000_000, 123_456_789
+    stamp, position, velocity, effort = parse_joint_state(serialize_message(message))
+    assert stamp == 1_700_000_000_123_456_789
+    assert (position, velocity, effort) == (0.25, -1.5 if with_velocity else 0.0, 3.0)
+
+
+def test_parse_joint_state_of_a_message_without_position_is_none():
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    assert parse_joint_state(serialize_message(JointState(name=['sdof']))) is None
+
+
+def test_the_trace_keeps_at_most_its_points_per_second_of_a_fast_stream():
+    trace = Trace(window=2.0, points_per_second=100.0)
+    kept = [trace.append(k * 1_000_000, 0.0, 0.0, 0.0, 0.0) for k in range(3001)]  # 1 kHz, 3 s
+    assert sum(kept) == 301      # one in ten of 3 s of samples
+    data, token, complete = trace.since(None)
+    assert complete and len(data['t']) == trace.capacity == 201
+    assert data['t'][0] == pytest.approx(1.0) and data['t'][-1] == pytest.approx(3.0)
+    assert all(b - a == pytest.approx(0.01) for a, b in zip(data['t'], data['t'][1:]))
+
+
+def test_the_trace_gives_each_reader_only_what_it_has_not_seen():
+    trace = Trace(window=1.0, points_per_second=10.0)
+    for k in range(5):
+        trace.append(k * 100_000_000, float(k), 2.0 * k, 0.5, 1.0)
+    data, token, complete = trace.since(None)
+    assert complete and data['position'] == [0.0, 1.0, 2.0, 3.0, 4.0]
+    trace.append(500_000_000, 5.0, 10.0, 0.5, 1.0)
+    data, token, complete = trace.since(token)
+    assert not complete and data == {'t': [0.5], 'position': [5.0], 'velocity': [10.0],
+                                     'force': [0.5], 'energy': [1.0]}
+    data, token, complete = trace.since(token)
+    assert not complete and data['t'] == []
+    # A reader that fell further behind than the trace holds gets all of it again.
+    stale = token
+    for k in range(6, 30):
+        trace.append(k * 100_000_000, float(k), 0.0, 0.0, 0.0)
+    data, token, complete = trace.since(stale)
+    assert complete and len(data['t']) == trace.capacity
+    # A clock that jumps back (a restarted simulation) starts the trace again.
+    trace.append(0, 7.0, 0.0, 0.0, 0.0)
+    data, token, complete = trace.since(token)
+    assert complete and data['position'] == [7.0] and data['t'] == [0.0]
+
+
+def test_model_quantities():
+    assert stored_energy(2.0, 100.0, 0.1, 3.0) == pytest.approx(0.5 * 2 * 9 + 0.5 * 100 * 0.01)
+    assert damping_for_ratio(1.0, 1.0, 100.0) == 20.0
+    assert damping_for_ratio(0.05, 4.0, 25.0) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match='stiffness > 0'):
+        damping_for_ratio(1.0, 1.0, 0.0)
+    with pytest.raises(ValueError, match='finite'):
+        damping_for_ratio(math.nan, 1.0, 1.0)
+    assert pole_points(1.0, 100.0, 20.0) == {'real': [-10.0, -10.0], 'imag': [0.0, 0.0]}
+    poles = pole_points(1.0, 100.0, 0.0)
+    assert poles['real'] == [0.0, 0.0] and sorted(poles['imag']) == [-10.0, 10.0]
+    with pytest.raises(ValueError):
+        pole_points(-1.0, 100.0, 1.0)
+
+
+def test_colours_and_the_diagnostics_summary():
+    assert colour_of(CRITICALLY_DAMPED) != colour_of(UNDERDAMPED)
+    assert colour_of(None) == colour_of('nonsense') == UNKNOWN_COLOUR
+    summary = model_summary([('regime', 'underdamped'), ('natural_frequency', '10.0'),
+                             ('damping_ratio', '0.05'), ('observed_damping_ratio', 'undefined'),
+                             ('observed_natural_frequency', 'nan'), ('period', '0.6')])
+    assert summary == {'regime': 'underdamped', 'natural_frequency': 10.0,
+                       'damping_ratio': 0.05, 'observed_damping_ratio': None,
+                       'observed_natural_frequency': None}
+
+
+def _wait(probe, predicate, timeout=TIMEOUT):
+    return probe.spin_until(predicate, timeout)
+
+
+def _answer(probe, request):
+    answers = []
+    request(lambda accepted, text: answers.append((accepted, text)))
+    assert _wait(probe, lambda: answers), 'no answer'
+    return answers[0]
+
+
+def test_the_viewer_forwards_controls_to_the_oscillator_and_reports_its_answers(launch, probe):
+    from sdof_ros.nodes.viewer import Viewer
+    launch('bringup', ros_arguments=['--params-file', DEFAULTS])
+    viewer = Viewer(port=0, context=probe.context)
+    probe.executor.add_node(viewer)
+    try:
+        assert _wait(probe, lambda: viewer.view()['parameters'].get('mass') == 1.0)
+        assert _wait(probe, lambda: viewer.trace.count > 20), 'no state on the trace'
+        assert _wait(probe, lambda: viewer.view()['summary'].get('regime') == UNDERDAMPED)
+
+        accepted, text = _answer(probe, lambda done: viewer.set_parameters(
+            {'damping': 20}, done))   # an int, as a page may send a whole number
+        assert accepted, text
+        assert _wait(probe, lambda: viewer.view()['parameters']['damping'] == 20.0)
+        assert _wait(probe, lambda: viewer.view()['summary'].get('regime') == CRITICALLY_DAMPED)
+
+        accepted, text = _answer(probe, lambda done: viewer.set_parameters({'mass': -1.0}, done))
+        assert not accepted and text.startswith('mass: ') and 'minimum' in text, text
+        assert probe.get_parameters('/sdof_oscillator', ['mass'])['mass'].double_value == 1.0
+
+        accepted, text = _answer(probe, lambda done: viewer.set_parameters(
+            {'excitation.type': 'chirp'}, done))
+        assert not accepted and 'excitation.type' in text, text
+
+        assert _answer(probe, lambda done: viewer.pause(True, done)) == (True, 'paused')
+        assert _wait(probe, lambda: viewer.view()['timing'] == 'paused')
+        assert _answer(probe, lambda done: viewer.pause(False, done)) == (True, 'running')
+        accepted, text = _answer(probe, viewer.reset)
+        assert accepted and text.startswith('reset to position'), text
+        accepted, text = _answer(probe, lambda done: viewer.kick(0.5, done))
+        assert accepted and '/sdof/impulse' in text, text
+    finally:
+        probe.executor.remove_node(viewer)
+        viewer.destroy_node()
+
+
+def test_the_viewer_serves_the_page_from_this_machine_only_and_stops_cleanly(launch, probe):
+    first = launch('viewer', '--port', '0')
+    assert _wait(probe, lambda: 'http://' in first.stdout), first.stderr
+    url = re.search(r'http://\S+', first.stdout).group(0)
+    assert url.startswith('http://127.0.0.1:')
+    with urllib.request.urlopen(url, timeout=TIMEOUT) as response:
+        page = response.read().decode()
+    # Nothing from a CDN: every script comes from the viewer itself.
+    sources = re.findall(r'<script[^>]*\bsrc="([^"]*)"', page)
+    assert sources and all(source.startswith('/static/') for source in sources), sources
+    assert not re.findall(r'https?://(?!127\.0\.0\.1)', page)
+    with urllib.request.urlopen(url + sources[0].lstrip('/'), timeout=TIMEOUT) as response:
+        assert response.status == 200 and len(response.read()) > 100_000
+
+    port = url.rsplit(':', 1)[1].strip('/')
+    second = launch('viewer', '--port', port)
+    assert second.wait(timeout=TIMEOUT) == 2
+    assert f'cannot serve the page on 127.0.0.1:{port}' in second.stderr, second.stderr
+    assert first.interrupt() == 0
+    assert 'Traceback' not in first.stderr + second.stderr, first.stderr + second.stderr
