@@ -175,14 +175,24 @@ def test_a_frozen_oscillator_is_no_longer_identified(launch, probe):
     assert probe.spin_until(lambda: statuses.observed('/sdof_oscillator'), 60.0), (
         oscillator.stderr, diagnostics.stderr)
     os.kill(oscillator.process.pid, signal.SIGSTOP)
+
+    def not_identified():
+        # Whichever is told first: its stream stopped (no fit), or it stopped reporting
+        # its timing (STALE: nothing of it stands, the fit least of all).
+        status = statuses.latest('/sdof_oscillator')
+        return status.level == DiagnosticStatus.STALE or statuses.values(
+            '/sdof_oscillator').get('observed_regime') == 'insufficient_motion'
+
     try:
-        assert probe.spin_until(lambda: statuses.values('/sdof_oscillator').get(
-            'observed_regime') == 'insufficient_motion', 30.0), statuses.values(
-                '/sdof_oscillator')
+        assert probe.spin_until(not_identified, 30.0), statuses.latest('/sdof_oscillator')
     finally:
         os.kill(oscillator.process.pid, signal.SIGCONT)
-    assert 'no sample on /sdof/state' in statuses.latest('/sdof_oscillator').message or \
-        statuses.values('/sdof_oscillator')['observed_natural_frequency'] == 'undefined'
+    status = statuses.latest('/sdof_oscillator')
+    if status.level == DiagnosticStatus.STALE:
+        assert 'not running?' in status.message and not status.values
+    else:
+        assert 'no sample on /sdof/state' in status.message or statuses.values(
+            '/sdof_oscillator')['observed_natural_frequency'] == 'undefined'
     # Going on again, it is identified again.
     assert probe.spin_until(lambda: statuses.observed('/sdof_oscillator'), 60.0)
     for process in (diagnostics, oscillator):

@@ -15,6 +15,7 @@
 """The patched serialized state is byte for byte what rclpy serializes from a message."""
 
 import math
+import struct
 
 import pytest
 import rclpy
@@ -22,6 +23,42 @@ from rclpy.serialization import deserialize_message
 from rclpy.serialization import serialize_message
 from sdof_ros.nodes.state_message import StateSerializer
 from sensor_msgs.msg import JointState
+
+
+def without_padding(data):
+    """
+    Return CDR bytes of a one-joint JointState with the alignment padding zeroed.
+
+    The middleware leaves padding bytes as it finds them in memory, so two serializations of
+    one message may differ there; no reader looks at them.
+    """
+    data = bytearray(data)
+    order = '<' if data[1] & 1 else '>'
+
+    def pad_to(offset, alignment):
+        # CDR aligns relative to the end of the 4-byte encapsulation header.
+        aligned = 4 + (offset - 4 + alignment - 1) // alignment * alignment
+        data[offset:aligned] = bytes(aligned - offset)
+        return aligned
+
+    def count_at(offset):
+        return struct.unpack_from(order + 'I', data, offset)[0]
+
+    offset = 12 + 4 + count_at(12)          # stamp, then frame_id (length, text, NUL)
+    offset = pad_to(offset, 4)
+    names = count_at(offset)
+    offset += 4
+    for _ in range(names):
+        offset = pad_to(offset, 4)
+        offset += 4 + count_at(offset)
+    for _ in range(3):                      # position, velocity, effort
+        offset = pad_to(offset, 4)
+        count = count_at(offset)
+        offset += 4
+        if count:
+            offset = pad_to(offset, 8) + 8 * count
+    assert offset == len(data), (offset, len(data))
+    return bytes(data)
 
 
 @pytest.fixture(scope='module', autouse=True)
@@ -42,7 +79,8 @@ def test_same_bytes_as_the_message(joint_name, stamp, state):
     message = JointState(name=[joint_name], position=[state[0]], velocity=[state[1]],
                          effort=[state[2]])
     message.header.stamp.sec, message.header.stamp.nanosec = stamp
-    assert serializer.serialize(*stamp, *state) == serialize_message(message)
+    assert without_padding(serializer.serialize(*stamp, *state)) == without_padding(
+        serialize_message(message))
     back = deserialize_message(serializer.serialize(*stamp, *state), JointState)
     assert back.name == [joint_name] and list(back.position) == [state[0]]
 

@@ -1,0 +1,100 @@
+# Copyright 2026 The sdof_ros authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Where a step's time goes: each piece of the oscillator's per-step work, timed in-process.
+
+    .venv/bin/python benchmarks/bench_step_cost.py [--steps 200000]
+
+A real Oscillator node (rclpy, its publishers; nobody subscribed) built in this process,
+not started: each piece of what its stepping thread does per step is called --steps times in
+a tight loop, and its mean cost printed, warm (the caches hot, as at 10 kHz; a step run cold
+after a sleep costs more). Beside them, what the floor (benchmarks/timer_publisher.py
+--executor thread) does per step: one integrator step, one serialization, one publish. The
+sleep and wake-up that pace both are not in these figures: bench_sleep.py has them.
+"""
+
+import argparse
+import time
+
+import rclpy
+
+
+def cost(function, steps):
+    """Return the mean seconds of one call of function()."""
+    for _ in range(min(steps, 1000)):
+        function()
+    begin = time.perf_counter()
+    for _ in range(steps):
+        function()
+    return (time.perf_counter() - begin) / steps
+
+
+def main():
+    """Time each piece and print one table."""
+    from _harness import isolate
+    from _harness import table
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--steps', type=int, default=200_000)
+    options = parser.parse_args()
+    isolate()
+    from sdof_ros.nodes.oscillator import Oscillator
+    rclpy.init()
+    node = Oscillator(parameter_overrides=[
+        rclpy.parameter.Parameter('rate', value=10000.0),
+        rclpy.parameter.Parameter('display_rate', value=0.0)])
+    try:
+        integrator = node._integrator
+        serializer = node._state_serializer
+        publisher = node._state_publisher
+        data = serializer.serialize(1, 2, 0.1, 0.2, 0.3)
+        lock = node._lock
+        stepper = node._stepper
+        stepper.restart()
+
+        def locked_step():
+            with lock:
+                node._advance()
+
+        pieces = [
+            ('integrator.step (exact, 2 states)', lambda: integrator.step(0.0)),
+            ('serialize the state (patch stamp and 3 doubles)',
+             lambda: serializer.serialize(1, 2, 0.1, 0.2, 0.3)),
+            ('publish the serialized state', lambda: publisher.publish(data)),
+            ('external force: impulse check and held value',
+             lambda: (node._external_force.pending_impulse, node._external_force.force_now())),
+            ('simulation clock advance', node._sim_clock.advance),
+            ('the whole _advance (step, checks, publish)', node._advance),
+            ('_advance with the lock taken', locked_step),
+        ]
+        rows = []
+        figures = {}
+        for name, function in pieces:
+            figures[name] = cost(function, options.steps)
+            rows.append([name, f'{figures[name] * 1e6:.2f}'])
+        floor = (figures['integrator.step (exact, 2 states)']
+                 + figures['serialize the state (patch stamp and 3 doubles)']
+                 + figures['publish the serialized state'])
+        rows.append(['the floor per step (step + serialize + publish)', f'{floor * 1e6:.2f}'])
+        rows.append(['the oscillator beyond the floor',
+                     f'{(figures["_advance with the lock taken"] - floor) * 1e6:.2f}'])
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    print(f'\n{options.steps} calls each, warm:\n')
+    print(table(['piece of a step', 'us per step'], rows))
+
+
+if __name__ == '__main__':
+    main()
