@@ -26,6 +26,7 @@ from functools import partial
 import struct
 import sys
 import threading
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
@@ -48,6 +49,7 @@ from sdof_ros.interface.names import PAUSE_SERVICE
 from sdof_ros.interface.names import RESET_SERVICE
 from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
+from sdof_ros.nodes.diagnostics import REQUEST_TIMEOUT
 from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.web.live import model_summary
 from sdof_ros.web.live import parse_joint_state
@@ -128,7 +130,7 @@ class Viewer(Node):
         self._reset = self.create_client(Trigger, absolute(RESET_SERVICE, namespace))
         self._pause = self.create_client(SetBool, absolute(PAUSE_SERVICE, namespace))
         self._client = AsyncParameterClient(self, target)
-        self._reading = False
+        self._request_sent_at = None   # monotonic s of the read awaiting its answer
         self._poll = self.create_timer(PARAMETER_POLL_PERIOD, self._read_parameters)
         self.server = PageServer(partial(LivePage, backend=self), address, port)
 
@@ -262,15 +264,20 @@ class Viewer(Node):
 
     # The node's side, on the executor's thread.
     def _read_parameters(self):
-        if self._reading or not self._client.services_are_ready():
+        # A request sent as the service is being discovered may never be answered: another
+        # goes after REQUEST_TIMEOUT, as the diagnostics node does.
+        now = time.monotonic()
+        if self._request_sent_at is not None and now - self._request_sent_at < REQUEST_TIMEOUT:
             return
-        self._reading = True
+        if not self._client.services_are_ready():
+            return
+        self._request_sent_at = now
         names = list(CONTROLLED)
         future = self._client.get_parameters(names)
         future.add_done_callback(partial(self._on_parameters_read, names))
 
     def _on_parameters_read(self, names, future):
-        self._reading = False
+        self._request_sent_at = None
         response = future.result()
         if response is None or len(response.values) != len(names):
             return
