@@ -40,7 +40,7 @@ run: $(INSTALLED)
 test: $(INSTALLED)
 	$(VENV_PYTHON) -m pytest test -rs --durations=15
 
-# The benchmark suite (about 15 minutes): figures for docs/benchmarks.md, not pass/fail.
+# The benchmark suite (about 35 minutes): figures for docs/benchmarks.md, not pass/fail.
 bench: $(INSTALLED)
 	$(VENV_PYTHON) benchmarks/bench_sleep.py
 	$(VENV_PYTHON) benchmarks/bench_integrator.py
@@ -49,6 +49,9 @@ bench: $(INSTALLED)
 	$(VENV_PYTHON) benchmarks/bench_rates.py
 	$(VENV_PYTHON) benchmarks/bench_diagnostics.py
 	$(VENV_PYTHON) benchmarks/bench_liveness.py
+	$(VENV_PYTHON) benchmarks/bench_group.py
+	$(VENV_PYTHON) benchmarks/bench_step_cost.py
+	$(VENV_PYTHON) benchmarks/bench_storms.py
 	$(VENV_PYTHON) benchmarks/bench_viewer.py
 
 clean:
