@@ -26,7 +26,6 @@ from sdof_ros.physics.characteristics import UNDERDAMPED
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import damping_for_ratio
 from sdof_ros.web.live import model_summary
-from sdof_ros.web.live import parse_joint_state
 from sdof_ros.web.live import pole_points
 from sdof_ros.web.live import stored_energy
 from sdof_ros.web.live import Trace
@@ -35,28 +34,6 @@ from sdof_ros.web.live import UNKNOWN_COLOUR
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULTS = str(ROOT / 'config' / 'default.yaml')
 TIMEOUT = 30.0
-
-
-@pytest.mark.parametrize('frame_id', ['', 'a', 'base_link', 'xyz'])
-@pytest.mark.parametrize('names', [['sdof'], ['j'], ['first joint', 'second']])
-@pytest.mark.parametrize('with_velocity', [True, False])
-def test_parse_joint_state_reads_what_rclpy_serialized(frame_id, names, with_velocity):
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import JointState
-    message = JointState(name=names, position=[0.25] * len(names),
-                         velocity=[-1.5] * len(names) if with_velocity else [],
-                         effort=[3.0] * len(names))
-    message.header.frame_id = frame_id
-    message.header.stamp.sec, message.header.stamp.nanosec = 1_700_000_000, 123_456_789
-    stamp, position, velocity, effort = parse_joint_state(serialize_message(message))
-    assert stamp == 1_700_000_000_123_456_789
-    assert (position, velocity, effort) == (0.25, -1.5 if with_velocity else 0.0, 3.0)
-
-
-def test_parse_joint_state_of_a_message_without_position_is_none():
-    from rclpy.serialization import serialize_message
-    from sensor_msgs.msg import JointState
-    assert parse_joint_state(serialize_message(JointState(name=['sdof']))) is None
 
 
 def test_the_trace_keeps_at_most_its_points_per_second_of_a_fast_stream():

@@ -40,6 +40,7 @@ from sdof_ros.analysis.live import Observation
 from sdof_ros.analysis.live import observe
 from sdof_ros.analysis.live import observed_assessment
 from sdof_ros.analysis.live import StateWindow
+from sdof_ros.interface.joint_state_cdr import joint_sample
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_NODE
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
@@ -82,64 +83,6 @@ STREAM_TIMEOUT = 2.0  # s
 HEARTBEAT_TIMEOUT = 1.7  # s
 # A parameter request to a node that died is never answered: another may go after this long.
 REQUEST_TIMEOUT = 0.5  # s
-_STAMP_AND_LENGTH = {order: struct.Struct(order + 'iII') for order in '<>'}
-_COUNT = {order: struct.Struct(order + 'I') for order in '<>'}
-_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
-
-
-def _aligned(offset, alignment):
-    # CDR aligns relative to the end of the 4-byte encapsulation header.
-    return 4 + (offset - 4 + alignment - 1) // alignment * alignment
-
-
-def joint_sample(data, joint):
-    """
-    Return (stamp in ns, position, effort) of one joint of a serialized JointState.
-
-    Parameters
-    ----------
-    data : bytes
-        The message as CDR (a raw subscription's).
-    joint : bytes
-        The joint's name, UTF-8; empty for the first one.
-
-    Returns
-    -------
-    tuple or None
-        None when the message has no such joint or no position for it; the effort is 0 where
-        the message has none.
-
-    """
-    order = '<' if data[1] & 1 else '>'
-    count_of = _COUNT[order].unpack_from
-    seconds, nanoseconds, length = _STAMP_AND_LENGTH[order].unpack_from(data, 4)
-    offset = _aligned(16 + length, 4)
-    (names,) = count_of(data, offset)
-    offset += 4
-    index = None
-    for i in range(names):
-        offset = _aligned(offset, 4)
-        (length,) = count_of(data, offset)
-        if index is None and (not joint or data[offset + 4:offset + 3 + length] == joint):
-            index = i
-        offset += 4 + length
-    if index is None:
-        return None
-    values = []
-    for _ in range(3):   # position, velocity, effort
-        offset = _aligned(offset, 4)
-        (count,) = count_of(data, offset)
-        offset += 4
-        if count:   # an empty sequence has no padding to its elements
-            offset = _aligned(offset, 8)
-        values.append(_DOUBLE[order].unpack_from(data, offset + 8 * index)[0]
-                      if index < count else None)
-        offset += 8 * count
-    position, _, effort = values
-    if position is None:
-        return None
-    return (seconds * 1_000_000_000 + nanoseconds, position,
-            0.0 if effort is None else effort)
 
 
 def _value_from(name, message):
@@ -365,7 +308,8 @@ class Diagnostics(Node):
                     except (struct.error, IndexError):
                         continue   # not a JointState this parser understands
                     if sample is not None:
-                        window.append(*sample)
+                        stamp_ns, position, _, effort = sample
+                        window.append(stamp_ns, position, effort)
                         target.last_sample_at = time.monotonic()
 
     def _tick(self):

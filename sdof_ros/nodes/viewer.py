@@ -40,6 +40,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
 
+from sdof_ros.interface.joint_state_cdr import joint_sample
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import IMPULSE_TOPIC
@@ -52,7 +53,6 @@ from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
 from sdof_ros.nodes.diagnostics import REQUEST_TIMEOUT
 from sdof_ros.nodes.runner import run_nodes
 from sdof_ros.web.live import model_summary
-from sdof_ros.web.live import parse_joint_state
 from sdof_ros.web.live import stored_energy
 from sdof_ros.web.live import Trace
 from sdof_ros.web.page import CONTROLLED
@@ -320,7 +320,7 @@ class Viewer(Node):
                 if taken is None:
                     break
                 try:
-                    sample = parse_joint_state(taken[0])
+                    sample = joint_sample(taken[0])
                 except (struct.error, IndexError):
                     continue   # not a JointState this parser understands
                 if sample is None:

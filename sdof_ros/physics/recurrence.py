@@ -227,13 +227,7 @@ class BlockResponse:
             if count >= _SHORTEST_BLOCK:
                 return self._block(out, count)
             integrator.step()
-        row = self._stepped_row()
-        if not (abs(row[1]) <= self._limit and all(math.isfinite(x) for x in row)):
-            self.finished = True
-            return 0
-        out[0] = row
-        self.rows_done += 1
-        return 1
+        return self._row(out)
 
     def _stepped_row(self):
         integrator, system = self._integrator, self._system
@@ -294,6 +288,10 @@ class BlockResponse:
 
     def _stepped(self, out):
         self._integrator.step()
+        return self._row(out)
+
+    def _row(self, out):
+        """Write the integrator's state as one row at the head of out, unless it left the limit."""
         row = self._stepped_row()
         if not (abs(row[1]) <= self._limit and all(math.isfinite(x) for x in row)):
             self.finished = True

@@ -16,13 +16,11 @@
 What the live page shows, worked out without rclpy or Bokeh.
 
 :class:`Trace` keeps the last seconds of the state stream, thinned to what a page can draw;
-:func:`parse_joint_state` reads a serialized sensor_msgs/JointState without building a
-message; :func:`pole_points`, :func:`stored_energy` and :func:`damping_for_ratio` are the
+:func:`pole_points`, :func:`stored_energy` and :func:`damping_for_ratio` are the
 model's quantities; :func:`model_summary` reads the diagnostics node's key-values.
 """
 
 import math
-import struct
 import threading
 
 import numpy as np
@@ -43,7 +41,7 @@ from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
     'colour_of', 'COLUMNS', 'damping_for_ratio', 'MAX_POINTS_PER_SECOND', 'model_summary',
-    'parse_joint_state', 'pole_points', 'stored_energy', 'SUMMARY_KEYS', 'Trace',
+    'pole_points', 'stored_energy', 'SUMMARY_KEYS', 'Trace',
     'UNKNOWN_COLOUR', 'WINDOW',
 ]
 
@@ -69,10 +67,6 @@ SUMMARY_KEYS = ('regime', 'stability', 'natural_frequency', 'damping_ratio',
                 'model_mismatch')
 _TEXT_KEYS = ('regime', 'stability', 'observed_regime', 'model_mismatch')
 
-_UINT32 = {order: struct.Struct(order + 'I') for order in '<>'}
-_STAMP = {order: struct.Struct(order + 'iI') for order in '<>'}
-_DOUBLE = {order: struct.Struct(order + 'd') for order in '<>'}
-
 
 def colour_of(name):
     """
@@ -90,62 +84,6 @@ def colour_of(name):
 
     """
     return _COLOURS.get(name, UNKNOWN_COLOUR)
-
-
-def _aligned(offset, alignment):
-    # CDR aligns relative to the end of the 4-byte encapsulation header.
-    return 4 + (offset - 4 + alignment - 1) // alignment * alignment
-
-
-def _first_double(data, offset, order):
-    """Return (the first element of a sequence<double> or None, the offset past it)."""
-    offset = _aligned(offset, 4)
-    (count,) = _UINT32[order].unpack_from(data, offset)
-    offset += 4
-    if count == 0:
-        return None, offset
-    offset = _aligned(offset, 8)
-    (value,) = _DOUBLE[order].unpack_from(data, offset)
-    return value, offset + 8 * count
-
-
-def parse_joint_state(data):
-    """
-    Return (stamp in ns, position, velocity, effort) of the first joint of a JointState.
-
-    Parameters
-    ----------
-    data : bytes
-        The message serialized as CDR (what a raw subscription takes).
-
-    Returns
-    -------
-    tuple or None
-        None when the message has no position; a missing velocity or effort is 0.
-
-    Raises
-    ------
-    struct.error
-        If the bytes are not a JointState this parser understands.
-
-    """
-    order = '<' if data[1] & 1 else '>'
-    seconds, nanoseconds = _STAMP[order].unpack_from(data, 4)
-    (length,) = _UINT32[order].unpack_from(data, 12)
-    offset = _aligned(16 + length, 4)
-    (names,) = _UINT32[order].unpack_from(data, offset)
-    offset += 4
-    for _ in range(names):
-        offset = _aligned(offset, 4)
-        (length,) = _UINT32[order].unpack_from(data, offset)
-        offset += 4 + length
-    position, offset = _first_double(data, offset, order)
-    if position is None:
-        return None
-    velocity, offset = _first_double(data, offset, order)
-    effort, offset = _first_double(data, offset, order)
-    return (seconds * 1_000_000_000 + nanoseconds, position,
-            0.0 if velocity is None else velocity, 0.0 if effort is None else effort)
 
 
 def stored_energy(mass, stiffness, position, velocity):
