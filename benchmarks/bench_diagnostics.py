@@ -37,7 +37,10 @@ from _harness import rss_megabytes
 from _harness import start
 from _harness import stop
 from _harness import table
+from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
+from sdof_ros.interface.names import MODEL_STATUS_PREFIX
+from sdof_ros.interface.names import OSCILLATOR_NODE
 
 
 def measure(rate, duration, window):
@@ -46,7 +49,7 @@ def measure(rate, duration, window):
 
     def on_diagnostics(array):
         for status in array.status:
-            if status.name == 'sdof: /sdof_oscillator':
+            if status.name == MODEL_STATUS_PREFIX + absolute(OSCILLATOR_NODE):
                 latest.update({kv.key: kv.value for kv in status.values})
 
     listener = Listener(lambda node: node.create_subscription(

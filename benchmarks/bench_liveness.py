@@ -42,12 +42,14 @@ from _harness import Listener
 from _harness import start
 from _harness import stop
 from _harness import table
+from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import MODEL_STATUS_PREFIX
+from sdof_ros.interface.names import OSCILLATOR_NODE
 from sdof_ros.interface.names import REGIME_TOPIC
 from sdof_ros.interface.names import STATE_TOPIC
 
-TARGET = '/sdof_oscillator'
+TARGET = absolute(OSCILLATOR_NODE)
 STALE = b'\x03'
 OK = b'\x00'
 
@@ -71,7 +73,7 @@ class Seen:
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         node.create_subscription(
-            JointState, '/' + STATE_TOPIC, lambda m: self.states.append(time.monotonic()), 10)
+            JointState, absolute(STATE_TOPIC), lambda m: self.states.append(time.monotonic()), 10)
         node.create_subscription(String, '/' + REGIME_TOPIC, lambda m: self.regimes.append(
             (time.monotonic(), m.data)), latched)
         node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_diagnostics, 10)

@@ -20,15 +20,18 @@ Long runs and storms: memory and CPU over a long run, parameter sets and forces 
 
 1. Long run: one oscillator at --long-rate for --long-seconds; each minute its RSS and its CPU
    over that minute (share of one core), and the RSS growth from the end of the first minute.
-2. Parameter storm: SetParameters calls (damping, by turns 1 and 2 N*s/m) sent at
+2. Parameter storm: SetParameters calls (damping, 1 to 2 N*s/m by 0.001) sent at
    --sets-per-second for --set-seconds to an oscillator at 1 kHz: how many were answered,
-   the response time p50/p99, and the lowest achieved steps/s the oscillator reported.
+   the response time p50/p99, the node's CPU and the lowest achieved steps/s it reported;
+   then the same to the floor, a bare rclpy node with one parameter (parameter_floor_node.py).
 3. Force storm: Float64 on sdof/force at --force-rate for --force-seconds (in bursts of
    ten each --force-rate / 10 s, as Python cannot sleep 100 us) into an oscillator at 1 kHz:
    the messages sent, and the lowest achieved steps/s it reported meanwhile.
 """
 
 import argparse
+from pathlib import Path
+import sys
 import threading
 import time
 
@@ -45,8 +48,9 @@ from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import FORCE_TOPIC
 from sdof_ros.interface.names import OSCILLATOR_NODE
-from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
+
+FLOOR_NODE = Path(__file__).with_name('parameter_floor_node.py')
 
 
 class Graph:
@@ -54,21 +58,14 @@ class Graph:
 
     def __init__(self):
         self.rates = []       # (arrival, achieved_rate)
-        self.states = [0]
         self.lock = threading.Lock()
 
     def setup(self, node):
         from diagnostic_msgs.msg import DiagnosticArray
         from rcl_interfaces.srv import SetParameters
         from rclpy.qos import qos_profile_parameters
-        from rclpy.qos import QoSProfile
-        from rclpy.qos import ReliabilityPolicy
-        from sensor_msgs.msg import JointState
         from std_msgs.msg import Float64
         node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_array, 10)
-        node.create_subscription(JointState, absolute(STATE_TOPIC), self._on_state,
-                                 QoSProfile(depth=100,
-                                            reliability=ReliabilityPolicy.BEST_EFFORT))
         # The parameter services' own QoS (keep last 1000), as AsyncParameterClient uses: a
         # client keeping the default 10 would itself drop the answers of a flood.
         self.client = node.create_client(SetParameters,
@@ -81,9 +78,6 @@ class Graph:
             if status.name.endswith(TIMING_STATUS_SUFFIX):
                 values = {kv.key: kv.value for kv in status.values}
                 self.rates.append((time.monotonic(), float(values['achieved_rate'])))
-
-    def _on_state(self, message):
-        self.states[0] += 1
 
     def lowest_rate(self, begin, end):
         # A report covers the second before it.
@@ -113,41 +107,45 @@ def long_run(seconds, rate):
     return rows
 
 
-def parameter_storm(graph, listener, per_second, seconds):
+def parameter_storm(graph, listener, per_second, seconds, command):
     from rcl_interfaces.msg import Parameter as ParameterMessage
     from rcl_interfaces.msg import ParameterType
     from rcl_interfaces.msg import ParameterValue
     from rcl_interfaces.srv import SetParameters
-    process = start([BIN / 'oscillator', '--ros-args', '-p', 'rate:=1000.0'])
+    process = start(command)
     latencies = []
     sent = 0
     try:
         if not listener.wait_for(graph.client.service_is_ready, 30.0):
             raise RuntimeError('no set_parameters service')
         time.sleep(2.0)
+        # A thousand different values, so that no set finds the node's last transitions
+        # already built.
         requests = [
             SetParameters.Request(parameters=[ParameterMessage(
                 name='damping', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
-                                                     double_value=damping))])
-            for damping in (1.0, 2.0)]
+                                                     double_value=1.0 + 1e-3 * index))])
+            for index in range(1000)]
         begin = time.monotonic()
+        cpu_before = cpu_seconds(process.pid)
         period = 1.0 / per_second
         while time.monotonic() - begin < seconds:
             # Paced in bursts of what is due: a sleep here is 0.1-0.5 ms late.
             due = int((time.monotonic() - begin) / period) + 1 - sent
             for _ in range(due):
                 at = time.monotonic()
-                future = graph.client.call_async(requests[sent % 2])
+                future = graph.client.call_async(requests[sent % len(requests)])
                 future.add_done_callback(
                     lambda f, at=at: latencies.append(time.monotonic() - at))
                 sent += 1
             time.sleep(0.001)
         end = time.monotonic()
+        cpu = 100.0 * (cpu_seconds(process.pid) - cpu_before) / (end - begin)
         listener.wait_for(lambda: len(latencies) >= sent, 10.0)
         time.sleep(1.5)
     finally:
         stop(process)
-    return sent, latencies, graph.lowest_rate(begin, end), end - begin
+    return sent, latencies, graph.lowest_rate(begin, end), end - begin, cpu
 
 
 def force_storm(graph, listener, rate, seconds):
@@ -202,12 +200,18 @@ def storms(options):
     graph = Graph()
     listener = Listener(graph.setup)
     try:
-        sent, latencies, lowest, spent = parameter_storm(
-            graph, listener, options.sets_per_second, options.set_seconds)
-        print(f'\nParameter storm: {sent} sets in {spent:.1f} s ({sent / spent:.0f}/s), '
-              f'{len(latencies)} answered; response p50 {percentile(latencies, 50) * 1e3:.1f} '
-              f'ms, p99 {percentile(latencies, 99) * 1e3:.1f} ms; the oscillator at 1 kHz kept '
-              f'at least {lowest:.0f} steps/s.', flush=True)
+        for name, command in (
+                ('the oscillator at 1 kHz', [BIN / 'oscillator', '--ros-args', '-p',
+                                             'rate:=1000.0']),
+                ('the floor (a bare rclpy node)', [sys.executable, FLOOR_NODE])):
+            sent, latencies, lowest, spent, cpu = parameter_storm(
+                graph, listener, options.sets_per_second, options.set_seconds, command)
+            kept = '' if lowest != lowest else f', kept at least {lowest:.0f} steps/s'
+            print(f'\nParameter storm on {name}: {sent} sets in {spent:.1f} s '
+                  f'({sent / spent:.0f}/s), {len(latencies)} answered; response p50 '
+                  f'{percentile(latencies, 50) * 1e3:.1f} ms, p99 '
+                  f'{percentile(latencies, 99) * 1e3:.1f} ms; {cpu:.1f} % of a core{kept}.',
+                  flush=True)
         sent, spent, lowest, cpu = force_storm(graph, listener, options.force_rate,
                                                options.force_seconds)
         print(f'\nForce storm: {sent} messages in {spent:.1f} s ({sent / spent:.0f}/s); the '

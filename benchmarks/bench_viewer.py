@@ -41,6 +41,7 @@ from _harness import Listener
 from _harness import start
 from _harness import stop
 from _harness import table
+from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 
 RATE = 1000.0
 WARM_UP = 5.0  # s
@@ -86,7 +87,7 @@ class Timing:
 
     def setup(self, node):
         from diagnostic_msgs.msg import DiagnosticArray
-        node.create_subscription(DiagnosticArray, '/diagnostics', self._on_message, 10)
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_message, 10)
 
     def _on_message(self, message):
         for status in message.status:

@@ -110,7 +110,11 @@ def test_the_sampling_levels_on_each_side_of_the_thresholds(launch, probe, rate_
 
 
 def test_one_node_follows_two_oscillators_in_their_namespaces(launch, probe):
-    left = launch('oscillator', ros_arguments=['-r', '__ns:=/left', '-p', 'damping:=25.0'])
+    # zeta = 0.025 on the right, 1.05 on the left (m = 1, k = 100). The left oscillator starts
+    # only once the diagnostics run: until its parameters are known its status is STALE.
+    # Its poles are -7.3/s and -13.7/s: the fast mode falls to rounding of the slow one about
+    # 3.7 s after the start, and a window started later (afresh when the model became known)
+    # shows one mode only, no regime. At a quarter of real time that leaves 15 s of wall time.
     right = launch('oscillator', ros_arguments=['-r', '__ns:=/right', '-p', 'damping:=0.5'])
     diagnostics = launch('diagnostics', ros_arguments=[
         '-p', "target_nodes:=['/right/sdof_oscillator', '/left/sdof_oscillator']"])
@@ -119,6 +123,15 @@ def test_one_node_follows_two_oscillators_in_their_namespaces(launch, probe):
     for side in regimes:
         probe.node.create_subscription(String, f'/{side}/sdof/regime', regimes[side].append,
                                        LATCHED)
+    assert probe.spin_until(lambda: statuses.known('/right/sdof_oscillator'), 30.0), (
+        right.stderr, diagnostics.stderr)
+    waiting = statuses.latest('/left/sdof_oscillator')
+    assert waiting.level == DiagnosticStatus.STALE
+    assert waiting.hardware_id == '/left/sdof_oscillator'
+    assert 'waiting for the parameters of /left/sdof_oscillator' in waiting.message
+    assert not waiting.values and not regimes['left']
+    left = launch('oscillator', ros_arguments=['-r', '__ns:=/left', '-p', 'damping:=21.0',
+                                               '-p', 'real_time_factor:=0.25'])
 
     def both_known():
         return all(statuses.known(f'/{side}/sdof_oscillator') for side in regimes)
@@ -128,11 +141,19 @@ def test_one_node_follows_two_oscillators_in_their_namespaces(launch, probe):
     # One status per target, in the order given, each as a single target gets it.
     assert [s.name for s in last.status] == ['sdof: /right/sdof_oscillator',
                                              'sdof: /left/sdof_oscillator']
+    assert [s.hardware_id for s in last.status] == ['/right/sdof_oscillator',
+                                                    '/left/sdof_oscillator']
     assert values_of(statuses.latest('/left/sdof_oscillator'))['regime'] == 'overdamped'
     assert values_of(statuses.latest('/right/sdof_oscillator'))['regime'] == 'underdamped'
     assert probe.spin_until(lambda: regimes['left'] and regimes['right'], 10.0)
     assert regimes['left'][-1].data == 'overdamped'
     assert regimes['right'][-1].data == 'underdamped'
+    # Each target's own motion, on its own sdof/state, is identified as its regime.
+    for side, regime in (('left', 'overdamped'), ('right', 'underdamped')):
+        assert probe.spin_until(
+            lambda: statuses.observed(f'/{side}/sdof_oscillator', regime), 30.0), (
+            side, statuses.values(f'/{side}/sdof_oscillator'))
+        assert statuses.values(f'/{side}/sdof_oscillator')['model_mismatch'] == 'false'
     # A change of one target moves only its own status and regime.
     [result] = probe.set_parameters('/left/sdof_oscillator', {'damping': 0.0})
     assert result.successful

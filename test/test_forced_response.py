@@ -28,6 +28,7 @@ from sdof_ros.physics.characteristics import characterize
 from sdof_ros.physics.excitation import Excitation
 from sdof_ros.physics.forced_response import forced_response
 from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.offline import exact_response
 from sdof_ros.physics.sampling import sampling
 from sdof_ros.physics.system import SdofSystem
 from sdof_ros.physics.time_response import time_response
@@ -108,6 +109,44 @@ def test_base_motion_moves_the_mass_by_the_transmissibility():
     expected = math.hypot(1, 2 * 0.05 * r) / math.hypot(1 - r * r, 2 * 0.05 * r)
     assert driven.transmissibility == pytest.approx(expected, rel=1e-12)
     assert driven.steady_state_amplitude == pytest.approx(0.002 * expected, rel=1e-12)
+
+
+@pytest.mark.parametrize('excitation, fundamental', [
+    # Explicit terms: a_1 = 0.6, b_1 = 0.8 (F_1 = 1 N), a_2 = 0.2, b_3 = 0.5.
+    (Excitation('periodic', frequency=2.0, fourier_cosine=(0.6, 0.2),
+                fourier_sine=(0.8, 0.0, 0.5)), 1.0),
+    # A square wave of 2 N, three terms: the fundamental of the series is 4 F / pi.
+    (Excitation('periodic', amplitude=2.0, frequency=2.0, harmonics=3), 8.0 / math.pi),
+])
+def test_a_periodic_drive_is_assessed_at_its_fundamental(excitation, fundamental):
+    [(n, a1, b1)] = [term for term in excitation.fourier_terms() if term[0] == 1]
+    assert math.hypot(a1, b1) == pytest.approx(fundamental, rel=1e-12)
+    # 2 Hz on omega_n = 10 rad/s: r = 0.4 pi; the harmonics at 2 r and 3 r do not count.
+    r, zeta = 4.0 * math.pi / 10.0, 0.05
+    magnification = 1.0 / math.hypot(1.0 - r * r, 2.0 * zeta * r)
+    lag = math.atan2(2.0 * zeta * r, 1.0 - r * r)
+    driven = forced_response(LIGHT, excitation)
+    assert driven.driving_frequency == pytest.approx(4.0 * math.pi, rel=1e-15)
+    assert driven.frequency_ratio == pytest.approx(r, rel=1e-15)
+    assert driven.magnification_factor == pytest.approx(magnification, rel=1e-12)
+    assert driven.phase_lag == pytest.approx(lag, rel=1e-12)
+    assert driven.steady_state_amplitude == pytest.approx(
+        magnification * math.hypot(a1, b1) / 100.0, rel=1e-12)
+    values = dict(assess(LIGHT, excitation, rate_hz=1000.0).key_values)
+    assert float(values['magnification_factor']) == pytest.approx(magnification, rel=1e-12)
+    assert float(values['steady_state_amplitude']) == pytest.approx(
+        driven.steady_state_amplitude, rel=1e-15)
+    # The exact integration agrees: after 60 s (30 time constants, e^-30 of the transient
+    # left) the first harmonic of the motion over 10 periods of 500 steps is X_1 = M F_1 / k,
+    # lagging the force's first harmonic a_1 cos + b_1 sin = F_1 sin(theta + psi) by phi. Over
+    # whole periods the other harmonics are orthogonal to it in the sum: rounding is left.
+    rows = exact_response(LIGHT, dt=1e-3, steps=65000, excitation=excitation)[-5000:]
+    theta = 4.0 * math.pi * rows[:, 0]
+    cosine = 2.0 * float(np.mean(rows[:, 1] * np.cos(theta)))
+    sine = 2.0 * float(np.mean(rows[:, 1] * np.sin(theta)))
+    assert math.hypot(cosine, sine) == pytest.approx(driven.steady_state_amplitude, rel=1e-9)
+    seen_lag = (math.atan2(a1, b1) - math.atan2(cosine, sine)) % (2.0 * math.pi)
+    assert seen_lag == pytest.approx(driven.phase_lag, rel=1e-9)
 
 
 def test_undamped_and_driven_at_resonance_is_unbounded():

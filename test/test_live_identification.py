@@ -203,14 +203,129 @@ def test_observed_and_model_are_compared_by_the_rule_of_analyze_tolerance():
     assert 'omega_n' in differing.message and 'zeta' not in differing.message
     assert dict(observed_assessment(found, stiffer, tolerance=0.1).key_values)[
         'model_mismatch'] == 'false'
-    # Without a model of what moves, or without motion, there is nothing to compare.
+    # Without a model of what moves there is nothing to compare with.
     assert dict(observed_assessment(found, stiffer, with_model=False).key_values)[
         'model_mismatch'] == 'undefined'
+    # Without motion there is a model but no evidence against it: no mismatch.
     still = observe(np.arange(100) / RATE, np.zeros(100), np.zeros(100))
     quiet = observed_assessment(found, still)
     assert quiet.level == OK
     values = dict(quiet.key_values)
-    assert values['model_mismatch'] == 'undefined'
+    assert values['model_mismatch'] == 'false'
+    assert dict(observed_assessment(found, still, with_model=False).key_values)[
+        'model_mismatch'] == 'undefined'
     assert values['observed_natural_frequency'] == 'undefined'
     assert values['observed_samples'] == '100'
     assert characterize(model).regime == 'underdamped'
+
+
+def restarted_overdamped(omega, zeta, rate, before, after, start=0.0, initial=(0.1, 0.0),
+                         restart=(0.1, 0.0)):
+    """
+    Return a closed-form overdamped free motion restarted, unseen, at sample `before`.
+
+    x(t) = A exp(s1 t) + B exp(s2 t), s1,2 = -zeta omega +- omega sqrt(zeta^2 - 1), with A and
+    B from the state (q, v) at the start of each piece; the first piece has run `start` s.
+    """
+    root = omega * math.sqrt(zeta ** 2 - 1.0)
+    s1, s2 = -zeta * omega + root, -zeta * omega - root
+
+    def piece(t, state):
+        q, v = state
+        b = (v - s1 * q) / (s2 - s1)
+        return (q - b) * np.exp(s1 * t) + b * np.exp(s2 * t)
+
+    dt = 1.0 / rate
+    x = np.concatenate((piece(start + np.arange(before) * dt, initial),
+                        piece(np.arange(after) * dt, restart)))
+    return np.arange(x.size) * dt, x, np.zeros(x.size)
+
+
+def restarted_motion(system, rate, before, after, start, initial, restart):
+    """Return a free motion (exact_response) that has run `start` s, restarted unseen."""
+    dt = 1.0 / rate
+    lead = int(round(start * rate))
+    first = exact_response(system, dt=dt, steps=lead + before - 1, position=initial[0],
+                           velocity=initial[1])[lead:, 1]
+    second = exact_response(system, dt=dt, steps=after - 1, position=restart[0],
+                            velocity=restart[1])[:, 1]
+    x = np.concatenate((first, second))
+    return np.arange(x.size) * dt, x, np.zeros(x.size)
+
+
+def assert_close_or_insufficient(seen, omega, zeta):
+    """Assert an answer is within 1e-3 and within 4 of its own spreads, or none is given."""
+    if not seen.sufficient:
+        assert seen.natural_frequency is None and seen.reason
+        return
+    assert seen.natural_frequency == pytest.approx(omega, rel=1e-3)
+    assert seen.damping_ratio == pytest.approx(zeta, rel=1e-3, abs=1e-6)
+    # The spreads are those of the coefficients; the round-off of computing the poles from
+    # them (below 1e-9 relative) is not in them.
+    assert abs(seen.natural_frequency - omega) <= (4.0 * seen.natural_frequency_spread
+                                                   + 1e-9 * omega)
+    assert abs(seen.damping_ratio - zeta) <= (4.0 * seen.damping_ratio_spread
+                                              + 1e-9 * max(zeta, 0.1))
+
+
+def test_an_overdamped_restart_is_left_out_not_fitted_confidently_wrong():
+    # 37 samples of free motion, then a restart at 0.1 m at rest and 184 more: the rows that
+    # span it are few and, against a decaying motion, small. A fit across them is biased, and
+    # a limit on the median error then left out the informative rows instead (omega_n 38 and
+    # zeta 3.9, with a spread of 1e-6).
+    times, position, force = restarted_overdamped(10.0, 1.25, 100.0, 37, 184)
+    seen = observe(times, position, force)
+    assert seen.regime == 'overdamped'
+    assert seen.natural_frequency == pytest.approx(10.0, rel=1e-9)
+    assert seen.damping_ratio == pytest.approx(1.25, rel=1e-9)
+    robust = fit_arx(times, position, force, robust=True)
+    assert robust.rejected_rows == 2
+    assert robust.estimate.natural_frequency == pytest.approx(10.0, rel=1e-9)
+
+
+def test_overdamped_restarts_anywhere_in_the_window_are_close_or_insufficient():
+    rng = np.random.default_rng(2026)
+    identified = 0
+    for _ in range(200):
+        zeta = float(rng.choice([1.1, 1.25, 2.0, 3.0]))
+        rate = float(rng.choice([100.0, 1000.0]))
+        samples = int(rng.integers(60, 400 if rate == 100.0 else 2000))
+        before = int(rng.integers(1, samples - 1))
+        states = rng.uniform(-1.0, 1.0, 4) * (0.2, 2.0, 0.2, 2.0)
+        seen = observe(*restarted_overdamped(
+            10.0, zeta, rate, before, samples - before, start=rng.uniform(0.0, 2.0),
+            initial=states[:2], restart=states[2:]))
+        assert_close_or_insufficient(seen, 10.0, zeta)
+        identified += seen.sufficient
+    # Only windows whose second piece is a few samples long, after a first that has decayed
+    # into its slow mode, show too little.
+    assert identified >= 190
+
+
+def test_a_window_of_one_decayed_mode_is_honest_about_the_second_pole():
+    # Started 0.3 s before the window, the fast mode of zeta = 3 is 1e-9 of the motion: the
+    # samples determine the second pole to about 1e-5, and the spread says so.
+    times, position, force = restarted_overdamped(10.0, 3.0, 1000.0, 398, 2, start=0.3)
+    seen = observe(times, position, force)
+    assert_close_or_insufficient(seen, 10.0, 3.0)
+    assert seen.sufficient and seen.natural_frequency_spread > 1e-6
+    # Restarted two samples before its end, a window of 0.87 s of decay: the one row that
+    # spans the restart and alone shows a second mode would fit it exactly, at omega_n 100.
+    times, position, force = restarted_overdamped(
+        10.0, 3.0, 1000.0, 149, 2, start=0.87, initial=(0.1, -1.0), restart=(0.127, 0.0))
+    assert_close_or_insufficient(observe(times, position, force), 10.0, 3.0)
+
+
+@pytest.mark.parametrize('zeta', [0.0, 0.05, 0.3])
+def test_underdamped_and_undamped_restarts_anywhere_in_the_window_are_left_out(zeta):
+    rng = np.random.default_rng(11)
+    system = _system(10.0, zeta)
+    for _ in range(40):
+        rate = float(rng.choice([100.0, 1000.0]))
+        samples = int(rng.integers(100, 600 if rate == 100.0 else 3000))
+        before = int(rng.integers(1, samples - 1))
+        states = rng.uniform(-1.0, 1.0, 4) * (0.2, 2.0, 0.2, 2.0)
+        seen = observe(*restarted_motion(system, rate, before, samples - before,
+                                         rng.uniform(0.0, 2.0), states[:2], states[2:]))
+        assert seen.sufficient
+        assert_close_or_insufficient(seen, 10.0, zeta)

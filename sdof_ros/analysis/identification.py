@@ -47,10 +47,15 @@ __all__ = [
 # estimate from data never lands exactly on 0 or 1.
 DEFAULT_DAMPING_TOLERANCE = 1e-3
 
-# A robust fit leaves out rows whose one-step error exceeds this many robust standard
-# deviations, refitting at most _ROBUST_ROUNDS times.
+# A robust fit leaves out rows whose standardised one-step error exceeds this many robust
+# standard deviations, by rounds of refits (at most _ROBUST_ROUNDS), each leaving out only
+# the rows whose error predicted from the other rows is at least _ROBUST_FRACTION of the
+# largest.
 ROBUST_THRESHOLD = 6.0
-_ROBUST_ROUNDS = 6
+_ROBUST_ROUNDS = 30
+_ROBUST_FRACTION = 0.25
+# A row whose own value is more than this share of its fitted value is unverifiable.
+_MAX_LEVERAGE = 0.99
 
 # Extrema smaller than this fraction of the largest are rounding noise, not motion.
 _PEAK_FLOOR = 1e-9
@@ -276,7 +281,10 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE, lag=1, 
     robust : bool
         Leave out, by rounds of refits, the rows whose one-step error is an outlier (more than
         ROBUST_THRESHOLD robust standard deviations, or rounding): rows that span a jump the
-        record does not show, such as an impulse, a bump or a restart from a new state.
+        record does not show, such as an impulse, a bump or a restart from a new state. Each
+        round leaves out only the rows whose error, predicted from the other rows, is among
+        the largest, and any row that alone determines a direction of the fit (leverage near
+        1), which no other row can check.
 
     Returns
     -------
@@ -325,20 +333,43 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE, lag=1, 
     norms[norms == 0.0] = 1.0
     scaled = design / norms
     keep = np.ones(rows.size, dtype=bool)
-    theta = _solve(scaled, target) / norms
+    solution, leverage, triangle = _solve(scaled, target)
+    theta = solution / norms
+    floor = 64.0 * np.finfo(float).eps * scale
     for _ in range(_ROBUST_ROUNDS if robust else 0):
-        residual = target - design @ theta
+        error = np.abs(target - design @ theta)[keep]
+        # 1 - h is the share of a row's own error a fit leaves in its residual: residuals are
+        # standardised by its square root (a calibrated test for every row), and ranked by
+        # the error of the row predicted by the fit of the others, error / (1 - h). A row
+        # that spans a jump and alone shows a direction of the regressors (the fast mode of
+        # an overdamped motion, just after a restart) pulls the fit onto itself: its residual
+        # is small, its prediction from the others is not.
+        complement = np.maximum(1.0 - leverage, np.finfo(float).eps)
+        standardised = error / np.sqrt(complement)
+        predicted = error / complement
         # The median absolute error over 0.6745 is the standard deviation of normal noise;
         # errors at the rounding of the position are never outliers.
-        spread = float(np.median(np.abs(residual[keep]))) / 0.6745
-        limit = max(ROBUST_THRESHOLD * spread, 64.0 * np.finfo(float).eps * scale)
-        inliers = np.abs(residual) <= limit
-        if np.count_nonzero(inliers) < 8 or np.array_equal(inliers, keep):
+        limit = max(ROBUST_THRESHOLD * float(np.median(standardised)) / 0.6745, floor)
+        # A row that alone determines a direction of the regressors (leverage near 1) cannot
+        # be checked by the others: the last row that spans a restart at the end of a
+        # window of one decayed mode fits the second pole exactly, however wrong. It goes
+        # too; what the others leave undetermined is then refused or has an honest spread.
+        beyond = (standardised > limit) | (leverage > _MAX_LEVERAGE)
+        if not np.any(beyond):
             break
-        keep = inliers
-        theta = _solve(scaled[keep], target[keep]) / norms
+        # Left out per round: the rows beyond the limit whose predicted error is also
+        # comparable with the largest. A fit across a jump is biased, its errors on the good
+        # rows grow with the motion, and in a decaying record (most of it small) the limit
+        # alone would leave out the informative rows and keep a set that shows one mode. So
+        # only the rows spanning the largest jumps go, and the refit shows the next.
+        outliers = beyond & (predicted >= _ROBUST_FRACTION * float(np.max(predicted[beyond])))
+        if np.count_nonzero(keep) - np.count_nonzero(outliers) < 8:
+            break
+        indices = np.flatnonzero(keep)
+        keep[indices[outliers]] = False
+        solution, leverage, triangle = _solve(scaled[keep], target[keep])
+        theta = solution / norms
     residual = (target - design @ theta)[keep]
-    scaled = scaled[keep]
     a1, a2 = float(theta[0]), float(theta[1])
     b1 = float(theta[2]) if forced else 0.0
     b2 = float(theta[3]) if varying else 0.0
@@ -350,9 +381,19 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE, lag=1, 
 
     used = int(np.count_nonzero(keep))
     dof = max(used - design.shape[1], 1)
-    variance = float(residual @ residual) / dof
-    covariance = variance * np.linalg.pinv(scaled.T @ scaled)
-    covariance = covariance / np.outer(norms, norms)
+    # The solve is backward stable: its coefficients are exact for a design perturbed by
+    # about eps of its norm, and float samples carry rounding of that order. For an exact
+    # record that perturbation, not the residuals (at rounding), bounds the error, and it is
+    # what a near-singular design (the second pole barely shown, one mode decayed) turns
+    # into a large error: the residual variance is floored by it, conservatively.
+    rounding = np.finfo(float).eps * float(np.linalg.norm(triangle, 2) * np.linalg.norm(solution))
+    variance = max(float(residual @ residual) / dof, rounding ** 2)
+    # (R^T R)^-1 from the triangle of design = QR, not the inverse of the normal matrix: that
+    # squares the condition number, and its pseudo-inverse would drop the direction a record
+    # barely determines (the second pole when one mode has decayed), reporting a spread
+    # orders of magnitude below the error.
+    inverse = np.linalg.pinv(triangle)
+    covariance = variance * (inverse @ inverse.T) / np.outer(norms, norms)
     spreads = _spreads(a1, a2, step, covariance[:2, :2])
 
     gain_denominator = 1.0 - a1 - a2
@@ -372,14 +413,21 @@ def fit_arx(times, position, force, tolerance=DEFAULT_DAMPING_TOLERANCE, lag=1, 
 
 
 def _solve(design, target):
-    """Return the least-squares solution, refusing a record that shows at most one mode."""
-    singular = np.linalg.svd(design[:, :2], compute_uv=False)
+    """
+    Return the least-squares solution, the leverage of each row and R of design = QR.
+
+    The leverage h (the diagonal of the hat matrix, the squared row norms of Q) is the share
+    of a row's own value in its fitted value. A record that shows at most one mode is refused.
+    """
+    q, r = np.linalg.qr(design)
+    # The singular values of the position columns are those of their block of R.
+    singular = np.linalg.svd(r[:2, :2], compute_uv=False)
     if singular[-1] <= 1e-12 * singular[0]:
         raise IdentificationError(
             'too little motion to identify anything: x[k] and x[k-1] are proportional, so the '
             'record shows at most one mode')
-    solution, _, _, _ = np.linalg.lstsq(design, target, rcond=None)
-    return solution
+    solution, _, _, _ = np.linalg.lstsq(r, q.T @ target, rcond=None)
+    return solution, np.einsum('ij,ij->i', q, q), r
 
 
 def _z_poles(a1, a2):

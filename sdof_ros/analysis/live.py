@@ -376,19 +376,24 @@ def observed_assessment(assessment, observation, tolerance=DEFAULT_MISMATCH_TOLE
         ``analyze --tolerance``.
     with_model : bool
         Whether the assessment is of the model of what moves (a target); without it
-        model_mismatch is 'undefined'.
+        model_mismatch is 'undefined': there is no model to compare with.
 
     Returns
     -------
     Assessment
-        The observed_* keys and model_mismatch appended ('undefined' without a model or a
-        sufficient observation); on a mismatch the level at least WARN and the message
-        saying so.
+        The observed_* keys and model_mismatch appended: 'undefined' without a model, 'true'
+        when the observation differs from the model, else 'false' (an insufficient motion
+        included: it shows no mismatch); on a mismatch the level at least WARN and the
+        message saying so.
 
     """
     pairs = list(assessment.key_values) + list(observed_key_values(observation))
-    if not (with_model and observation.sufficient):
+    if not with_model:
         pairs.append(('model_mismatch', 'undefined'))
+        return replace(assessment, key_values=tuple(pairs))
+    if not observation.sufficient:
+        # No evidence of a mismatch: the motion shows nothing that differs from the model.
+        pairs.append(('model_mismatch', 'false'))
         return replace(assessment, key_values=tuple(pairs))
     differing = _mismatches(observation, assessment, tolerance)
     pairs.append(('model_mismatch', 'true' if differing else 'false'))

@@ -22,6 +22,7 @@ import numpy as np
 from sdof_ros.analysis.live import DEFAULT_IDENTIFICATION_WINDOW
 from sdof_ros.analysis.report import DEFAULT_MISMATCH_TOLERANCE
 from sdof_ros.interface.model_files import resolve_table_path
+from sdof_ros.interface.names import OSCILLATOR_NODE
 from sdof_ros.interface.parameter_spec import node_name_or_empty
 from sdof_ros.interface.parameter_spec import non_empty
 from sdof_ros.interface.parameter_spec import ParameterSpec
@@ -238,7 +239,7 @@ def _node_names(values):
 
 
 DIAGNOSTICS_PARAMETERS = (
-    ParameterSpec('target_node', 'sdof_oscillator',
+    ParameterSpec('target_node', OSCILLATOR_NODE,
                   'Oscillator node whose mass, stiffness, damping, rate and excitation are '
                   "followed (relative names resolve in this node's namespace); empty: use this "
                   "node's own mass, stiffness and damping",
@@ -368,6 +369,24 @@ def excitation_from(values, table=None):
         If they do not make one, such as a harmonic excitation of frequency 0.
 
     """
+    key = tuple(tuple(values[name]) if isinstance(values[name], list) else values[name]
+                for name in _EXCITATION_NAMES)
+    cached_key, cached_table, cached = _last_excitation
+    if key == cached_key and table is cached_table:
+        # A set is checked, then applied; a change of damping alone rebuilds none of it.
+        return cached
+    excitation = _excitation_of(values, table)
+    _last_excitation[:] = key, table, excitation
+    return excitation
+
+
+# The excitation.* names an Excitation is built from (the table's path is read elsewhere).
+_EXCITATION_NAMES = tuple(spec.name for spec in OSCILLATOR_PARAMETERS if spec.name.startswith(
+    'excitation.') and spec.name != 'excitation.table')
+_last_excitation = [None, None, None]
+
+
+def _excitation_of(values, table):
     return Excitation(
         kind=values['excitation.type'], amplitude=values['excitation.amplitude'],
         frequency=values['excitation.frequency'], phase=values['excitation.phase'],
@@ -485,7 +504,11 @@ def check_oscillator(values, table=None):
                 f'{system.damping!r} at rate {values["rate"]!r} Hz overflow one step '
                 f'(|k/m|*dt^2 or |c/m|*dt too large for double precision)')
     dt = 1.0 / values['rate']
-    damped = float(np.max(np.abs(np.linalg.eigvals(system.state_matrix()).imag)))
+    # The poles' imaginary part, sqrt(k/m - (c/2m)^2): no product of the coefficients here can
+    # overflow where their ratios do not.
+    half_rate = system.damping / (2.0 * system.mass)
+    squared = system.stiffness / system.mass - half_rate * half_rate
+    damped = math.sqrt(squared) if squared > 0.0 else 0.0
     fastest = max((n for n, _, _ in excitation.fourier_terms(system)), default=0) * (
         max(excitation.sweep_start, excitation.sweep_stop) if excitation.kind == 'sweep'
         else excitation.frequency)

@@ -30,11 +30,11 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import ParameterDescriptor
-from rcl_interfaces.msg import ParameterEvent
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.parameter import parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.parameter_event_handler import ParameterEventHandler
 from rclpy.qos import qos_profile_parameter_events
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
@@ -101,18 +101,30 @@ class Viewer(Node):
 
     """
 
+    # So that destroy_node works whatever point the constructor reached.
+    _parameter_events = None
+    _state_node = None
+
     def __init__(self, address=DEFAULT_ADDRESS, port=DEFAULT_PORT, **kwargs):
         super().__init__(VIEWER_NODE, **kwargs)
         target = self.declare_parameter(
             'target_node', OSCILLATOR_NODE, ParameterDescriptor(
                 description='The oscillator node the page shows and controls (relative names '
                             "resolve in this node's namespace)", read_only=True)).value
-        if not target.startswith('/'):
-            target = absolute(target, self.get_namespace())
-        self.target = target
-        namespace = _namespace_of(target)
         self._lock = threading.Lock()
         self._parameters = {}
+        self._announced = {}   # values of the event being handled, not yet in _parameters
+        self._parameter_events = ParameterEventHandler(
+            self, qos_profile=qos_profile_parameter_events)
+        handles = [self._parameter_events.add_parameter_callback(
+            name, target, self._on_target_parameter) for name in CONTROLLED]
+        # The handler calls the parameter callbacks of an event first and then the event
+        # callbacks: the page sees an atomic change of several parameters whole.
+        self._parameter_events.add_parameter_event_callback(self._on_event_handled)
+        # The handler resolves a relative name in this node's namespace, as the parameter
+        # client and every ROS name do.
+        self.target = handles[0].node_name
+        namespace = _namespace_of(self.target)
         self._summary = {}
         self._timing = None
         self.trace = Trace()
@@ -124,12 +136,10 @@ class Viewer(Node):
             JointState, absolute(STATE_TOPIC, namespace), _ignore, STATE_QOS, raw=True)
         self.create_timer(DRAIN_PERIOD, self._drain)
         self.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_diagnostics, 10)
-        self.create_subscription(ParameterEvent, '/parameter_events', self._on_parameter_event,
-                                 qos_profile_parameter_events)
         self._impulse = self.create_publisher(Float64, absolute(IMPULSE_TOPIC, namespace), 10)
         self._reset = self.create_client(Trigger, absolute(RESET_SERVICE, namespace))
         self._pause = self.create_client(SetBool, absolute(PAUSE_SERVICE, namespace))
-        self._client = AsyncParameterClient(self, target)
+        self._client = AsyncParameterClient(self, self.target)
         self._request_sent_at = None   # monotonic s of the read awaiting its answer
         self._poll = self.create_timer(PARAMETER_POLL_PERIOD, self._read_parameters)
         self.server = PageServer(partial(LivePage, backend=self), address, port)
@@ -153,7 +163,10 @@ class Viewer(Node):
         self.server.stop()
 
     def destroy_node(self):
-        """Destroy the state helper node, then this one."""
+        """Destroy the parameter event handler's subscription, the state helper node, then this."""
+        if self._parameter_events is not None:
+            self._parameter_events.destroy()
+            self._parameter_events = None
         if self._state_node is not None:
             self._state_node.destroy_node()
             self._state_node = None
@@ -287,14 +300,15 @@ class Viewer(Node):
                 self._parameters.setdefault(name, parameter_value_to_python(message))
         self._poll.cancel()
 
-    def _on_parameter_event(self, event):
-        if event.node != self.target:
+    def _on_target_parameter(self, parameter):
+        self._announced[parameter.name] = parameter_value_to_python(parameter.value)
+
+    def _on_event_handled(self, event):
+        if not self._announced:
             return
         with self._lock:
-            for parameter in (*event.new_parameters, *event.changed_parameters):
-                if parameter.name in CONTROLLED:
-                    self._parameters[parameter.name] = parameter_value_to_python(
-                        parameter.value)
+            self._parameters.update(self._announced)
+        self._announced.clear()
 
     def _on_diagnostics(self, message):
         for status in message.status:

@@ -15,6 +15,7 @@
 """Exact discrete-time stepping of the SDOF system under its excitation."""
 
 import math
+import threading
 
 import numpy as np
 from scipy.linalg import expm
@@ -78,13 +79,30 @@ def _quadratic_integral(matrix, weight, tau):
     return exponential[n:, n:].T @ exponential[:n, n:]
 
 
+# The last few transitions, by their augmented matrix: a parameter set is checked, then applied,
+# and both need the same exponential; sweeps and resets come back to earlier ones. A node
+# checks on its executor while its stepping thread may build a piece of a step.
+_TRANSITIONS = {}
+_MAX_TRANSITIONS = 16
+_TRANSITIONS_LOCK = threading.Lock()
+
+
 def _zoh(state_matrix, input_vector, tau):
     n = state_matrix.shape[0]
     augmented = np.zeros((n + 1, n + 1))
     augmented[:n, :n] = state_matrix * tau
     augmented[:n, n] = input_vector * tau
-    transition = expm(augmented)
-    return transition[:n, :n], transition[:n, n]
+    key = augmented.tobytes()
+    found = _TRANSITIONS.get(key)
+    if found is None:
+        transition = expm(augmented)
+        transition.flags.writeable = False   # shared by every caller of this key
+        found = transition[:n, :n], transition[:n, n]
+        with _TRANSITIONS_LOCK:
+            if len(_TRANSITIONS) >= _MAX_TRANSITIONS:
+                _TRANSITIONS.pop(next(iter(_TRANSITIONS)))
+            _TRANSITIONS[key] = found
+    return found
 
 
 class _Exosystem:

@@ -39,7 +39,6 @@ from bokeh.models import DataRange1d
 from bokeh.models import Div
 from bokeh.models import NumericInput
 from bokeh.models import Select
-from bokeh.models import Spacer
 from bokeh.models import Span
 from bokeh.models import Toggle
 from bokeh.plotting import figure
@@ -148,8 +147,9 @@ class LivePage:
         self.identification = Div(name='identification', width=260, height=160)
         self.clock = Div(name='time', text='t = –', width=120, height=30)
         self.message = Div(name='message', text='', width=320)
-        self._request = Spacer(name='frame_request', tags=[0], visible=False)
-        self._done = Spacer(name='frame_done', tags=[0], visible=False)
+        # Plain models, outside the layout: a change of a layout's property lays the page out.
+        self._request = ColumnDataSource(name='frame_request', tags=[0])
+        self._done = ColumnDataSource(name='frame_done', tags=[0])
         header = row(Div(text='<h2 style="margin:0">sdof live</h2>'), self.clock, self.regime,
                      self.stability, sizing_mode='stretch_width')
         document.add_root(column(
@@ -157,7 +157,9 @@ class LivePage:
                         column(*plots[:3], sizing_mode='stretch_width'),
                         sizing_mode='stretch_width'),
             row(*plots[3:], self.identification, sizing_mode='stretch_width'),
-            self._request, self._done, sizing_mode='stretch_width'))
+            sizing_mode='stretch_width'))
+        document.add_root(self._request)
+        document.add_root(self._done)
         document.title = f'sdof live: {backend.view()["target"]}'
         self._frame()
         # Each frame is asked for by the browser (see _PACING): a request is answered by a
