@@ -19,11 +19,49 @@ import sys
 import threading
 import time
 
-__all__ = ['SteppingThread', 'SWITCH_INTERVAL']
+__all__ = ['SteppingThread', 'SWITCH_INTERVAL', 'Wake']
 
 # Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
 # thread must not wait that long behind an executor callback at its deadline.
 SWITCH_INTERVAL = 1e-4  # s
+
+
+class Wake:
+    """
+    A wake-up call for a sleeping thread: set() ends its current or next wait().
+
+    threading.Event does the same through a Condition in Python code, which at 10 kHz costs a
+    few percent of a core; this is one lock taken with a timeout, in C. A wait() taken by a
+    set() consumes it, and several set() before a wait() wake it once.
+    """
+
+    def __init__(self):
+        self._asleep = threading.Lock()
+        self._asleep.acquire()
+
+    def set(self):  # noqa: A003 - the name of threading.Event's, which this replaces
+        """Wake the waiting thread now, or its next wait() at once."""
+        try:
+            self._asleep.release()
+        except RuntimeError:
+            pass   # already set
+
+    def wait(self, timeout):
+        """
+        Sleep until set() or for timeout seconds, whichever comes first.
+
+        Parameters
+        ----------
+        timeout : float
+            The longest sleep, in s.
+
+        Returns
+        -------
+        bool
+            True if woken by set().
+
+        """
+        return self._asleep.acquire(timeout=min(timeout, threading.TIMEOUT_MAX))
 
 
 class SteppingThread:
@@ -53,7 +91,7 @@ class SteppingThread:
         self._name = name
         # Set by a member whenever its pacing changes, so a thread asleep until an old
         # deadline wakes at once.
-        self.wake = threading.Event()
+        self.wake = Wake()
         self._stop = threading.Event()
         self._thread = None
         self._previous_switch_interval = None
@@ -95,7 +133,6 @@ class SteppingThread:
                     wait = min(wait, member.step_due())
                 if wait > 0.0:
                     self.wake.wait(wait)
-                    self.wake.clear()
                 else:
                     time.sleep(0)  # flat out: let the executor thread have the GIL
         except Exception as error:  # noqa: B902 - whatever stops the stepping must be told
