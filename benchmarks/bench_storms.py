@@ -116,9 +116,22 @@ def parameter_storm(graph, listener, per_second, seconds, command):
     latencies = []
     sent = 0
     try:
-        if not listener.wait_for(graph.client.service_is_ready, 30.0):
-            raise RuntimeError('no set_parameters service')
-        time.sleep(2.0)
+        # Answered once, by this process: the service of the node stormed before may still
+        # look ready for a while after it stopped.
+        probe = SetParameters.Request(parameters=[ParameterMessage(
+            name='damping', value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE,
+                                                 double_value=1.0))])
+        deadline = time.monotonic() + 30.0
+        answered = False
+        while not answered and time.monotonic() < deadline:
+            if graph.client.service_is_ready():
+                future = graph.client.call_async(probe)
+                answered = listener.wait_for(future.done, 2.0)
+            else:
+                time.sleep(0.1)
+        if not answered:
+            raise RuntimeError('no answer from set_parameters')
+        time.sleep(2.0)   # started and stepping
         # A thousand different values, so that no set finds the node's last transitions
         # already built.
         requests = [

@@ -23,6 +23,8 @@ from sdof_ros.analysis.identification import energy_decay
 from sdof_ros.analysis.identification import fit_arx
 from sdof_ros.analysis.identification import fit_decrement
 from sdof_ros.analysis.identification import IdentificationError
+from sdof_ros.physics.integrator import ExactIntegrator
+from sdof_ros.physics.system import SdofSystem
 
 RATE = 200.0
 
@@ -129,3 +131,19 @@ def test_what_cannot_be_identified_says_why(x, reason):
 def test_too_few_samples():
     with pytest.raises(IdentificationError, match='too little motion'):
         fit_arx([0.0, 0.01, 0.02], [0.1, 0.05, 0.0], [0.0, 0.0, 0.0])
+
+
+def test_a_force_that_begins_in_the_last_row_costs_the_robust_fit_no_good_rows():
+    # The force column then has one non-zero entry: that row alone sets b1 and goes, and the
+    # columns left all zeros must not make some valid row look as if it alone set a direction.
+    m, k, c, force, dt = 1.0, 100.0, 1.0, 5.0, 0.001
+    integrator = ExactIntegrator(SdofSystem(m, k, c), dt, position=0.1)
+    forces = np.zeros(2001)
+    forces[-2] = force   # held over the last step: it moves only the newest sample
+    x = [integrator.position]
+    for f in forces[:-1]:
+        x.append(integrator.step(f)[0])
+    fit = fit_arx(np.arange(forces.size) * dt, np.array(x), forces, robust=True)
+    assert fit.estimate.natural_frequency == pytest.approx(math.sqrt(k / m), rel=1e-9)
+    assert fit.estimate.damping_ratio == pytest.approx(c / (2.0 * math.sqrt(k * m)), rel=1e-7)
+    assert fit.rejected_rows <= 1

@@ -246,3 +246,15 @@ def test_the_excitation_force_may_reach_force_limit_itself():
     at_limit = {**DEFAULTS, 'excitation.type': 'harmonic', 'excitation.amplitude': 1e9}
     assert check_oscillator(at_limit) is None
     assert 'beyond force_limit' in check_oscillator({**at_limit, 'force_limit': 1e8})
+
+
+def test_an_excitation_is_built_again_for_equal_values_of_another_type():
+    """True == 1.0 and 20 == 20.0: the last excitation kept is not handed back for them."""
+    values = {**DEFAULTS, 'excitation.type': 'sweep', 'excitation.amplitude': 1.0,
+              'excitation.sweep_steps': 20}
+    assert excitation_from(values).sweep_steps == 20
+    with pytest.raises(ValueError):
+        excitation_from({**values, 'excitation.sweep_steps': 20.0})
+    assert excitation_from(values).amplitude == 1.0
+    with pytest.raises(ValueError):
+        excitation_from({**values, 'excitation.amplitude': True})

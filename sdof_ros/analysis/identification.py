@@ -426,8 +426,15 @@ def _solve(design, target):
         raise IdentificationError(
             'too little motion to identify anything: x[k] and x[k-1] are proportional, so the '
             'record shows at most one mode')
-    solution, _, _, _ = np.linalg.lstsq(r, q.T @ target, rcond=None)
-    return solution, np.einsum('ij,ij->i', q, q), r
+    # Directions of the regressors the rows do not determine (a force column all zeros, or
+    # two force columns equal once the one row of a step is left out) leave a column of Q
+    # set by rounding, which would give some valid row a leverage near 1: the hat matrix is
+    # built on the directions R's singular values show, with lstsq's usual cut-off.
+    cutoff = max(design.shape) * np.finfo(float).eps
+    rotation, strengths, _ = np.linalg.svd(r)
+    basis = q @ rotation[:, strengths > cutoff * strengths[0]]
+    solution, _, _, _ = np.linalg.lstsq(r, q.T @ target, rcond=cutoff)
+    return solution, np.einsum('ij,ij->i', basis, basis), r
 
 
 def _z_poles(a1, a2):

@@ -369,8 +369,10 @@ def excitation_from(values, table=None):
         If they do not make one, such as a harmonic excitation of frequency 0.
 
     """
-    key = tuple(tuple(values[name]) if isinstance(values[name], list) else values[name]
-                for name in _EXCITATION_NAMES)
+    # With the types: True == 1 == 1.0, and a target node read by the diagnostics may give a
+    # value of the wrong type, which Excitation refuses.
+    key = tuple((type(value), tuple(value) if isinstance(value, list) else value)
+                for value in (values[name] for name in _EXCITATION_NAMES))
     cached_key, cached_table, cached = _last_excitation
     if key == cached_key and table is cached_table:
         # A set is checked, then applied; a change of damping alone rebuilds none of it.
