@@ -21,9 +21,9 @@ shared by every namespace, as ROS tools expect them.
 
 __all__ = [
     'absolute', 'CLOCK_TOPIC', 'DIAGNOSTICS_NODE', 'DIAGNOSTICS_TOPIC', 'FORCE_TOPIC',
-    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'MARKERS_TOPIC', 'MODEL_STATUS_PREFIX', 'NAMESPACED_TOPICS',
-    'OSCILLATOR_NODE', 'PAUSE_SERVICE', 'READOUT_NODE', 'REGIME_TOPIC', 'RESET_SERVICE',
-    'STATE_TOPIC', 'TIMING_STATUS_SUFFIX',
+    'GLOBAL_TOPICS', 'IMPULSE_TOPIC', 'MARKERS_TOPIC', 'MODEL_STATUS_PREFIX', 'namespace_of',
+    'NAMESPACED_TOPICS', 'OSCILLATOR_NODE', 'PAUSE_SERVICE', 'READOUT_NODE', 'REGIME_TOPIC',
+    'RESET_SERVICE', 'STATE_TOPIC', 'TIMING_STATUS_SUFFIX',
 ]
 
 OSCILLATOR_NODE = 'sdof_oscillator'
@@ -79,3 +79,26 @@ def absolute(name, namespace='/'):
         return name
     prefix = namespace.strip('/')
     return f'/{prefix}/{name}' if prefix else f'/{name}'
+
+
+def namespace_of(node_name):
+    """
+    Return the namespace of a fully qualified node name.
+
+    Parameters
+    ----------
+    node_name : str
+        Such as ``/robot/sdof_oscillator``.
+
+    Returns
+    -------
+    str
+        Such as ``/robot``; ``/`` for a node in the root.
+
+    Examples
+    --------
+    >>> namespace_of('/robot/sdof_oscillator'), namespace_of('/sdof_oscillator')
+    ('/robot', '/')
+
+    """
+    return node_name.rsplit('/', 1)[0] or '/'

@@ -20,7 +20,6 @@ sampling, and identifies the system from the motion it sees on a JointState stre
 """
 
 from functools import partial
-import struct
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -40,11 +39,11 @@ from sdof_ros.analysis.live import Observation
 from sdof_ros.analysis.live import observe
 from sdof_ros.analysis.live import observed_assessment
 from sdof_ros.analysis.live import StateWindow
-from sdof_ros.interface.joint_state_cdr import joint_sample
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_NODE
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import MODEL_STATUS_PREFIX
+from sdof_ros.interface.names import namespace_of
 from sdof_ros.interface.names import REGIME_TOPIC
 from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
@@ -54,8 +53,8 @@ from sdof_ros.interface.parameters import OSCILLATOR_PARAMETERS
 from sdof_ros.interface.parameters import system_from
 from sdof_ros.nodes.parameter_gate import ParameterGate
 from sdof_ros.nodes.runner import run_nodes
+from sdof_ros.nodes.state_streams import StateStreams
 from sdof_ros.physics.assessment import assess
-from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 COEFFICIENTS = ('mass', 'stiffness', 'damping')
@@ -90,14 +89,6 @@ def _value_from(name, message):
     spec = FOLLOWED[name]
     value = spec.coerce(parameter_value_to_python(message))
     return value if spec.check(value) is None else None
-
-
-def _ignore(message):
-    """Never called: the state subscriptions are drained by a timer, not by an executor."""
-
-
-def _namespace_of(node_name):
-    return node_name.rsplit('/', 1)[0] or '/'
 
 
 class Target:
@@ -181,7 +172,7 @@ class Diagnostics(Node):
 
     # So that destroy_node works whatever point the constructor reached.
     _parameter_events = None
-    _state_node = None
+    _state_streams = None
 
     def __init__(self, **kwargs):
         super().__init__(DIAGNOSTICS_NODE, **kwargs)
@@ -209,6 +200,7 @@ class Diagnostics(Node):
             # parameters from being reported half applied.
             self._parameter_events.add_parameter_event_callback(self._on_event_handled)
             self.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_diagnostics, 10)
+        self._state_streams = StateStreams(self, STATE_QOS)
         self._follow_states(values)
         self.create_timer(PUBLISH_PERIOD, self._tick)
         self._update()
@@ -225,7 +217,7 @@ class Diagnostics(Node):
         # The handler resolves a relative name in this node's namespace, as the GetParameters
         # client and every ROS name do.
         target.name = handles[0].node_name
-        topic = (absolute(REGIME_TOPIC, _namespace_of(target.name)) if per_namespace
+        topic = (absolute(REGIME_TOPIC, namespace_of(target.name)) if per_namespace
                  else REGIME_TOPIC)
         target.regime_publisher = self.create_publisher(String, topic, REGIME_QOS)
         target.client = AsyncParameterClient(self, target.name)
@@ -267,26 +259,17 @@ class Diagnostics(Node):
         self._streams = []
         for target in self.targets:
             if values['target_nodes']:
-                topic = absolute(STATE_TOPIC, _namespace_of(target.name))
+                topic = absolute(STATE_TOPIC, namespace_of(target.name))
             elif values['state_topic']:
                 topic = values['state_topic']
             elif not self._standalone:
-                topic = absolute(STATE_TOPIC, _namespace_of(target.name))
+                topic = absolute(STATE_TOPIC, namespace_of(target.name))
             else:
                 continue    # standalone: no motion to identify unless state_topic is given
-            if self._state_node is None:
-                # Its subscriptions are never in an executor's wait set: _drain takes them.
-                self._state_node = Node(
-                    f'_{self.get_name()}_state', namespace=self.get_namespace(),
-                    context=self.context, use_global_arguments=False,
-                    start_parameter_services=False, enable_rosout=False)
             target.window = StateWindow()
             target.observation = Observation(regime=INSUFFICIENT_MOTION, samples=0,
                                              reason='no sample yet')
-            # Resolved (and remapped) by this node's rules: the helper node has none of its own,
-            # so that a global __node:= does not rename it onto this one.
-            subscription = self._state_node.create_subscription(
-                JointState, self.resolve_topic_name(topic), _ignore, STATE_QOS, raw=True)
+            subscription = self._state_streams.subscribe(topic)
             target.state_topic = subscription.topic_name
             self._streams.append((subscription, target))
         if self._streams:
@@ -297,25 +280,14 @@ class Diagnostics(Node):
         joint = self._joint
         for subscription, target in self._streams:
             window = target.window
-            handle = subscription.handle
-            with handle:
-                while True:
-                    taken = handle.take_message(JointState, True)
-                    if taken is None:
-                        break
-                    try:
-                        sample = joint_sample(taken[0], joint)
-                    except (struct.error, IndexError):
-                        continue   # not a JointState this parser understands
-                    if sample is not None:
-                        stamp_ns, position, _, effort = sample
-                        window.append(stamp_ns, position, effort)
-                        target.last_sample_at = time.monotonic()
+            for stamp_ns, position, _, effort in StateStreams.samples(subscription, joint):
+                window.append(stamp_ns, position, effort)
+                target.last_sample_at = time.monotonic()
 
     def _tick(self):
         """Identify each followed motion over its window, then publish."""
         values = self._gate.values
-        if self._state_node is not None:
+        if self._streams:
             self._drain()
         now = time.monotonic()
         for target in self.targets:
@@ -337,9 +309,8 @@ class Diagnostics(Node):
         if self._parameter_events is not None:
             self._parameter_events.destroy()
             self._parameter_events = None
-        if self._state_node is not None:
-            self._state_node.destroy_node()
-            self._state_node = None
+        if self._state_streams is not None:
+            self._state_streams.destroy()
         super().destroy_node()
 
     def _on_parameters(self, changed):

@@ -23,7 +23,6 @@ sdof/pause and sdof/impulse: the node decides, and the page shows its answer.
 
 import argparse
 from functools import partial
-import struct
 import sys
 import threading
 import time
@@ -40,11 +39,11 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
 
-from sdof_ros.interface.joint_state_cdr import joint_sample
 from sdof_ros.interface.names import absolute
 from sdof_ros.interface.names import DIAGNOSTICS_TOPIC
 from sdof_ros.interface.names import IMPULSE_TOPIC
 from sdof_ros.interface.names import MODEL_STATUS_PREFIX
+from sdof_ros.interface.names import namespace_of
 from sdof_ros.interface.names import OSCILLATOR_NODE
 from sdof_ros.interface.names import PAUSE_SERVICE
 from sdof_ros.interface.names import RESET_SERVICE
@@ -52,13 +51,13 @@ from sdof_ros.interface.names import STATE_TOPIC
 from sdof_ros.interface.names import TIMING_STATUS_SUFFIX
 from sdof_ros.nodes.diagnostics import REQUEST_TIMEOUT
 from sdof_ros.nodes.runner import run_nodes
+from sdof_ros.nodes.state_streams import StateStreams
 from sdof_ros.web.live import model_summary
 from sdof_ros.web.live import stored_energy
 from sdof_ros.web.live import Trace
 from sdof_ros.web.page import CONTROLLED
 from sdof_ros.web.page import LivePage
 from sdof_ros.web.server import PageServer
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
@@ -78,14 +77,6 @@ PARAMETER_POLL_PERIOD = 0.2  # s between tries to read the oscillator's paramete
 _TEXT_PARAMETERS = ('excitation.type',)
 
 
-def _ignore(message):
-    """Never called: the state subscription is drained by a timer, not by an executor."""
-
-
-def _namespace_of(node_name):
-    return node_name.rsplit('/', 1)[0] or '/'
-
-
 class Viewer(Node):
     """
     Node sdof_viewer: the backend of the live page (see sdof_ros.web.page).
@@ -103,7 +94,7 @@ class Viewer(Node):
 
     # So that destroy_node works whatever point the constructor reached.
     _parameter_events = None
-    _state_node = None
+    _state_streams = None
 
     def __init__(self, address=DEFAULT_ADDRESS, port=DEFAULT_PORT, **kwargs):
         super().__init__(VIEWER_NODE, **kwargs)
@@ -124,16 +115,12 @@ class Viewer(Node):
         # The handler resolves a relative name in this node's namespace, as the parameter
         # client and every ROS name do.
         self.target = handles[0].node_name
-        namespace = _namespace_of(self.target)
+        namespace = namespace_of(self.target)
         self._summary = {}
         self._timing = None
         self.trace = Trace()
-        # Its subscription is never in an executor's wait set: _drain takes it.
-        self._state_node = Node(
-            f'_{self.get_name()}_state', namespace=self.get_namespace(), context=self.context,
-            use_global_arguments=False, start_parameter_services=False, enable_rosout=False)
-        self._state = self._state_node.create_subscription(
-            JointState, absolute(STATE_TOPIC, namespace), _ignore, STATE_QOS, raw=True)
+        self._state_streams = StateStreams(self, STATE_QOS)
+        self._state = self._state_streams.subscribe(absolute(STATE_TOPIC, namespace))
         self.create_timer(DRAIN_PERIOD, self._drain)
         self.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, self._on_diagnostics, 10)
         self._impulse = self.create_publisher(Float64, absolute(IMPULSE_TOPIC, namespace), 10)
@@ -167,9 +154,8 @@ class Viewer(Node):
         if self._parameter_events is not None:
             self._parameter_events.destroy()
             self._parameter_events = None
-        if self._state_node is not None:
-            self._state_node.destroy_node()
-            self._state_node = None
+        if self._state_streams is not None:
+            self._state_streams.destroy()
         super().destroy_node()
 
     # What the page reads, from the server's thread.
@@ -327,22 +313,10 @@ class Viewer(Node):
             mass = self._parameters.get('mass')
             stiffness = self._parameters.get('stiffness')
         known = isinstance(mass, float) and isinstance(stiffness, float)
-        handle = self._state.handle
-        with handle:
-            while True:
-                taken = handle.take_message(JointState, True)
-                if taken is None:
-                    break
-                try:
-                    sample = joint_sample(taken[0])
-                except (struct.error, IndexError):
-                    continue   # not a JointState this parser understands
-                if sample is None:
-                    continue
-                stamp, position, velocity, effort = sample
-                energy = (stored_energy(mass, stiffness, position, velocity) if known
-                          else float('nan'))
-                self.trace.append(stamp, position, velocity, effort, float(energy))
+        for stamp, position, velocity, effort in StateStreams.samples(self._state):
+            energy = (stored_energy(mass, stiffness, position, velocity) if known
+                      else float('nan'))
+            self.trace.append(stamp, position, velocity, effort, float(energy))
 
 
 def main(args=None):
