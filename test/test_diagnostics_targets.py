@@ -24,6 +24,7 @@ from rclpy.qos import ReliabilityPolicy
 from ros_harness import Statuses
 from ros_harness import values_of
 from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -113,8 +114,9 @@ def test_one_node_follows_two_oscillators_in_their_namespaces(launch, probe):
     # zeta = 0.025 on the right, 1.05 on the left (m = 1, k = 100). The left oscillator starts
     # only once the diagnostics run: until its parameters are known its status is STALE.
     # Its poles are -7.3/s and -13.7/s: the fast mode falls to rounding of the slow one about
-    # 3.7 s after the start, and a window started later (afresh when the model became known)
-    # shows one mode only, no regime. At a quarter of real time that leaves 15 s of wall time.
+    # 3.7 s after a start, and a window started later (afresh when the model became known)
+    # shows one mode only, no regime. So it is reset once the node knows it, whatever the
+    # discovery took, and runs at a quarter of real time: 15 s of wall time of both modes.
     right = launch('oscillator', ros_arguments=['-r', '__ns:=/right', '-p', 'damping:=0.5'])
     diagnostics = launch('diagnostics', ros_arguments=[
         '-p', "target_nodes:=['/right/sdof_oscillator', '/left/sdof_oscillator']"])
@@ -148,6 +150,7 @@ def test_one_node_follows_two_oscillators_in_their_namespaces(launch, probe):
     assert probe.spin_until(lambda: regimes['left'] and regimes['right'], 10.0)
     assert regimes['left'][-1].data == 'overdamped'
     assert regimes['right'][-1].data == 'underdamped'
+    assert probe.call(Trigger, '/left/sdof/reset', Trigger.Request()).success
     # Each target's own motion, on its own sdof/state, is identified as its regime.
     for side, regime in (('left', 'overdamped'), ('right', 'underdamped')):
         assert probe.spin_until(
