@@ -68,6 +68,16 @@ def assert_free_motion(messages, m, k, c, tolerance=1e-9):
         assert abs(message.velocity[0] - v) <= tolerance * amplitude * math.sqrt(k / m)
 
 
+def explained(messages, m, k, c, tolerance=1e-9):
+    """Return how many leading messages follow from the first by the closed form."""
+    for count in range(2, len(messages) + 1):
+        try:
+            assert_free_motion(messages[:count], m, k, c, tolerance)
+        except AssertionError:
+            return count - 1
+    return len(messages)
+
+
 def arrival_rate(recorder, start, window=2.0):
     """Return messages per wall second over the last `window` s of arrivals from `start` on."""
     last = len(recorder.arrivals) - 1
@@ -117,20 +127,26 @@ def test_rejected_parameters_keep_old_values_and_state(oscillator, probe):
 
 def test_integer_value_for_a_double_is_accepted_and_state_is_kept(oscillator, probe):
     process, recorder = oscillator
+    sent_at = len(recorder.messages)   # all computed before the change
     [result] = probe.set_parameters('/sdof_oscillator', {'mass': 3})
     assert result.successful, result.reason
     value = probe.get_parameters('/sdof_oscillator', ['mass'])['mass']
     assert value.type == ParameterType.PARAMETER_DOUBLE and value.double_value == 3.0
-    changed_at = len(recorder.messages)
-    assert probe.spin_until(lambda: len(recorder.messages) >= changed_at + 40, 30.0)
+    answered_at = len(recorder.messages)
+    assert probe.spin_until(lambda: len(recorder.messages) >= answered_at + 40, 30.0)
     # Position and velocity carry over the change: no jump between consecutive messages
     # larger than one step of motion allows.
     positions = [m.position[0] for m in recorder.messages]
     steps = [abs(b - a) for a, b in zip(positions, positions[1:])]
     max_speed = max(abs(m.velocity[0]) for m in recorder.messages)
     assert max(steps) <= max_speed * PERIOD_NS * 1e-9 * 1.01
-    # Well after the change the motion is that of the new mass.
-    assert_free_motion(recorder.messages[changed_at + 10:], 3.0, STIFFNESS, DAMPING)
+    # The old mass explains the motion up to the step of the change, the new one from there
+    # on. Which step that was is read from the motion: states computed before the answer may
+    # still be on their way when it comes, as many as the probe lags behind the stream.
+    messages = list(recorder.messages)
+    old = explained(messages, MASS, STIFFNESS, DAMPING)
+    assert sent_at <= old < len(messages) - 30
+    assert_free_motion(messages[old - 1:], 3.0, STIFFNESS, DAMPING)
 
 
 def test_bad_start_up_parameter_stops_with_one_line_reason(launch):
