@@ -19,15 +19,22 @@ from pathlib import Path
 import re
 import urllib.request
 
+from hypothesis import assume
+from hypothesis import given
+from hypothesis import settings
+from hypothesis import strategies as st
 import pytest
 
 from sdof_ros.physics.characteristics import CRITICALLY_DAMPED
 from sdof_ros.physics.characteristics import UNDERDAMPED
+from sdof_ros.web.live import axis_limits
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import damping_for_ratio
+from sdof_ros.web.live import KEEP_FRACTION
 from sdof_ros.web.live import model_summary
 from sdof_ros.web.live import pole_points
 from sdof_ros.web.live import stored_energy
+from sdof_ros.web.live import time_limits
 from sdof_ros.web.live import Trace
 from sdof_ros.web.live import UNKNOWN_COLOUR
 
@@ -68,6 +75,45 @@ def test_the_trace_gives_each_reader_only_what_it_has_not_seen():
     trace.append(0, 7.0, 0.0, 0.0, 0.0)
     data, token, complete = trace.since(token)
     assert complete and data['position'] == [7.0] and data['t'] == [0.0]
+
+
+def test_the_time_axis_shows_the_first_window_then_the_last():
+    assert time_limits(None, 10.0) == (0.0, 10.0)
+    assert time_limits(4.0, 10.0) == (0.0, 10.0)
+    assert time_limits(12.5, 10.0) == (2.5, 12.5)
+
+
+def test_axis_limits_are_padded_and_snapped_to_a_step_of_one_two_or_five():
+    assert axis_limits(-0.93, 1.02) == pytest.approx((-1.5, 1.5))   # steps of 0.5
+    assert axis_limits(0.0, 37.0) == pytest.approx((-10.0, 40.0))    # steps of 10
+    assert axis_limits(3.0, 3.0) == (2.0, 4.0)        # flat: a span of 2, as DataRange1d
+    assert axis_limits(50.0, 50.0) == (45.0, 55.0)    # or of 20 % where that is wider
+    assert axis_limits(0.0, 0.0) == (-1.0, 1.0)
+    assert axis_limits(math.nan, math.nan) == (-1.0, 1.0)
+    assert axis_limits(math.nan, math.nan, (0.0, 5.0)) == (0.0, 5.0)
+    assert axis_limits(-math.inf, 1.0, (0.0, 5.0)) == (0.0, 5.0)
+
+
+def test_axis_limits_are_kept_while_the_data_fill_them():
+    shown = axis_limits(-1.0, 1.0)
+    assert axis_limits(-0.6, 0.7, shown) == shown           # inside, and more than 40 % full
+    assert axis_limits(-0.3, 0.3, shown) != shown           # a motion that decayed: zoom in
+    assert axis_limits(-0.3, 0.3, shown)[1] < shown[1]
+    assert axis_limits(-1.0, 3.0, shown)[1] >= 3.0          # data beyond: zoom out at once
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-1e300, 1e300), st.floats(0.0, 1e300))
+def test_axis_limits_hold_the_data_and_stay_put_for_the_same_data(low, span):
+    high = low + span
+    assume(math.isfinite(high))
+    start, end = axis_limits(low, high)
+    assert start < end and start <= low and high <= end
+    if high - low > max(1e-9 * max(abs(low), abs(high)), 1e-300):
+        # Padded to at most about twice the span, so the same data keep the limits (spans
+        # that round to nothing, or whose step underflows, get a span of 2 instead).
+        assert (high - low) >= KEEP_FRACTION * (end - start)
+    assert axis_limits(low, high, (start, end)) == (start, end)
 
 
 def test_model_quantities():

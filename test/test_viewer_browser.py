@@ -156,6 +156,21 @@ def test_the_page_follows_and_controls_the_oscillator(page, probe, tmp_path, rec
     first = page.wait_for(page.latest_time)
     assert first is not None, 'no data on the page'
     assert page.wait_for(lambda: (page.latest_time() or 0.0) > first + 0.5)
+    # The shortcut past BokehJS's per-paint style reads is in place (see page._BOKEH_SHIM): a
+    # Bokeh without the members it replaces fails here rather than quietly drawing slower.
+    assert page.run('return window.sdof_bokeh_shim;') is True
+    # Frames drawn are counted, and the axes the server sets show the newest motion: the
+    # time axis ends at or after the newest time, the position axis holds every q shown.
+    frames = page.run('return window.sdof_frames;')
+    assert page.wait_for(lambda: page.run('return window.sdof_frames;') > frames + 5)
+    shown = page.run('const d = Bokeh.documents[0]; const s = d.get_model_by_name("trace"); '
+                     'const t = d.get_model_by_name("range_t"); '
+                     'const q = d.get_model_by_name("range_position"); '
+                     'return [s.data.t[s.data.t.length - 1], Math.min(...s.data.position), '
+                     'Math.max(...s.data.position), t.start, t.end, q.start, q.end];')
+    latest, low, high, t_start, t_end, q_start, q_end = shown
+    assert t_end - t_start == pytest.approx(10.0) and t_start <= latest <= t_end, shown
+    assert q_start <= low <= high <= q_end, shown
     assert page.wait_for(lambda: 'underdamped' in page.text('regime')), page.text('regime')
 
     # Critical damping for m = 1, k = 100: c = 2 sqrt(k m) = 20, typed into the page.
@@ -164,7 +179,9 @@ def test_the_page_follows_and_controls_the_oscillator(page, probe, tmp_path, rec
         page.text('regime'), page.text('message'))
     found, last = _regime_on_diagnostics(probe, 'critically_damped')
     assert found, last
-    assert page.run(_model('input_damping_ratio', 'value')) == pytest.approx(1.0)
+    # The inputs follow the node's parameter events, which may come after the regime.
+    ratio = _model('input_damping_ratio', 'value')
+    assert page.wait_for(lambda: page.run(ratio) == pytest.approx(1.0)), page.run(ratio)
 
     # A negative mass: the node's reason on the page, and nothing changed.
     page.type_into('input_mass', '-1')

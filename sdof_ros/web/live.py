@@ -40,9 +40,9 @@ from sdof_ros.physics.characteristics import UNSTABLE_FLUTTER
 from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
-    'colour_of', 'COLUMNS', 'damping_for_ratio', 'MAX_POINTS_PER_SECOND', 'model_summary',
-    'pole_points', 'stored_energy', 'SUMMARY_KEYS', 'Trace',
-    'UNKNOWN_COLOUR', 'WINDOW',
+    'axis_limits', 'colour_of', 'COLUMNS', 'damping_for_ratio', 'KEEP_FRACTION',
+    'MAX_POINTS_PER_SECOND', 'model_summary', 'pole_points', 'stored_energy', 'SUMMARY_KEYS',
+    'time_limits', 'Trace', 'UNKNOWN_COLOUR', 'WINDOW',
 ]
 
 WINDOW = 10.0  # s of motion on the page
@@ -66,6 +66,13 @@ SUMMARY_KEYS = ('regime', 'stability', 'natural_frequency', 'damping_ratio',
                 'observed_natural_frequency', 'observed_damping_ratio', 'observed_regime',
                 'model_mismatch')
 _TEXT_KEYS = ('regime', 'stability', 'observed_regime', 'model_mismatch')
+
+# An axis keeps its limits while the data fill at least this fraction of them: its tick labels,
+# and so the page's layout, then change only now and then, not at every frame.
+KEEP_FRACTION = 0.4
+_PADDING = 0.05       # of the data's span, on each side
+_TICKS_PER_SPAN = 5   # about as many steps of 1, 2 or 5 times a power of ten
+_FLAT_FRACTION = 0.1  # of its value, on each side of a flat signal, where that is more than 1
 
 
 def colour_of(name):
@@ -158,6 +165,73 @@ def damping_for_ratio(ratio, mass, stiffness):
         raise ValueError('a damping ratio needs mass > 0 and stiffness > 0 '
                          f'(mass {mass!r}, stiffness {stiffness!r})')
     return 2.0 * ratio * math.sqrt(stiffness * mass)
+
+
+def time_limits(latest, window):
+    """
+    Return the limits of the time axis: the last window seconds, or the first window.
+
+    Parameters
+    ----------
+    latest : float or None
+        The newest time shown, s; None before the first sample.
+    window : float
+        Seconds shown, > 0.
+
+    Returns
+    -------
+    tuple of float
+        (start, end) in s: (latest - window, latest) once latest > window, else (0, window).
+
+    """
+    end = window if latest is None or not latest > window else float(latest)
+    return (end - window, end)
+
+
+def axis_limits(low, high, previous=None):
+    """
+    Return the limits of an axis that shows data from low to high.
+
+    The limits are padded by 5 % of the span on each side and snapped outward to a step of
+    1, 2 or 5 times a power of ten, about a fifth of the span. The previous limits are kept
+    while they hold the data and the data fill at least KEEP_FRACTION of them. A flat signal
+    gets a span of 2 about its value, as Bokeh's DataRange1d gives it, or of 20 % of its value
+    where that is wider.
+
+    Parameters
+    ----------
+    low, high : float
+        The least and the greatest value shown; NaN where there is none.
+    previous : tuple of float, optional
+        The limits shown now.
+
+    Returns
+    -------
+    tuple of float
+        (start, end), start < end: previous, unchanged, or (-1, 1) without data.
+
+    """
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return previous if previous is not None else (-1.0, 1.0)
+    span = high - low
+    if (previous is not None and previous[0] <= low and high <= previous[1]
+            and span >= KEEP_FRACTION * (previous[1] - previous[0])):
+        return previous
+    if not span > 1e-12 * max(abs(low), abs(high)):
+        half = max(1.0, _FLAT_FRACTION * max(abs(low), abs(high)))
+        return (low - half, high + half)
+    if not math.isfinite(span):   # beyond the largest float: no room to pad
+        return (low, high)
+    unit = span / _TICKS_PER_SPAN
+    step = 10.0 ** math.floor(math.log10(unit)) if unit > 0.0 else 0.0
+    step *= next(factor for factor in (1.0, 2.0, 5.0, 10.0) if step * factor >= unit)
+    if not step > 0.0:            # a span so small that its step underflows
+        return (low - 1.0, high + 1.0)
+    start = math.floor((low - _PADDING * span) / step) * step
+    end = math.ceil((high + _PADDING * span) / step) * step
+    if not (math.isfinite(start) and math.isfinite(end)):
+        return (low, high)
+    return (start, end)
 
 
 def model_summary(pairs):

@@ -35,47 +35,99 @@ from bokeh.layouts import row
 from bokeh.models import Button
 from bokeh.models import ColumnDataSource
 from bokeh.models import CustomJS
-from bokeh.models import DataRange1d
 from bokeh.models import Div
 from bokeh.models import NumericInput
+from bokeh.models import Range1d
 from bokeh.models import Select
 from bokeh.models import Span
 from bokeh.models import Toggle
 from bokeh.plotting import figure
 
 from sdof_ros.physics.excitation import EXCITATION_TYPES
+from sdof_ros.web.live import axis_limits
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import COLUMNS
 from sdof_ros.web.live import damping_for_ratio
 from sdof_ros.web.live import pole_points
+from sdof_ros.web.live import time_limits
 
 __all__ = ['CONTROLLED', 'FRAME_PERIOD', 'LivePage']
 
 # 25 frames/s: above the 20 asked for, with room for a frame that comes late.
 FRAME_PERIOD = 0.04  # s
-# The browser asks for each frame once it has drawn the last one, so that a slow or busy
-# browser gets fewer frames instead of a queue of them it can never catch up with (a page
-# that stops answering). A request lost on the way is asked again after STALL_TIMEOUT.
+# The browser asks for each frame in an animation frame, one period after the last ask, once
+# that one is answered; the server answers (done) ahead of the frame's changes, so that the
+# next frame is computed while this one is drawn. A busy browser reads the answer only after
+# drawing, so at most one frame waits for it instead of a queue it can never catch up with
+# (a page that stops answering); a hidden one has no animation frames and asks for none. The
+# asks keep to a grid of periods, which the browser's animation frames round to the nearest
+# (half a frame early at most), so that the frames come at 1 / period on average; a browser
+# that fell behind skips the periods it missed. A request lost on the way is asked again
+# after STALL_TIMEOUT. window.sdof_frames counts the animation frames that showed new motion:
+# the frames the page drew.
 _PACING = """
 if (window.sdof_pacing === undefined) {
   window.sdof_pacing = true;
   window.sdof_frames = 0;
+  let answered = true;
+  let due = 0;
+  let last_tick = null;
+  let shown = null;
   const ask = () => {
+    answered = false;
     window.sdof_asked_at = performance.now();
     request.tags = [(request.tags[0] || 0) + 1];
   };
-  window.sdof_next_frame = () => {
-    window.sdof_frames += 1;
-    const wait = Math.max(0, period - (performance.now() - window.sdof_asked_at));
-    setTimeout(() => requestAnimationFrame(ask), wait);
+  window.sdof_next_frame = () => { answered = true; };
+  const tick = (now) => {
+    const slack = last_tick === null ? 0 : (now - last_tick) / 2;
+    last_tick = now;
+    if (answered && now >= due - slack) {
+      due = Math.max(due, now - period) + period;
+      ask();
+    }
+    const times = source.get_column('t');
+    const latest = times && times.length ? times[times.length - 1] : null;
+    if (latest !== shown) {
+      shown = latest;
+      window.sdof_frames += 1;
+    }
+    requestAnimationFrame(tick);
   };
+  requestAnimationFrame(tick);
   setInterval(() => {
     if (performance.now() - window.sdof_asked_at > stall) { ask(); }
   }, stall);
-  ask();
 }
 """
 STALL_TIMEOUT = 2.0  # s
+# Two costs of BokehJS 3.9 at every paint, which this page does not need (measured in
+# docs/benchmarks.md: 16 against 23 frames/s). Every visual property (a line's colour, a tick
+# label's font...) is read through getComputedStyle first, in case a --bk-* CSS variable
+# overrides it (bokeh/bokeh#15286); and every renderer writes its position into a style
+# sheet even when it did not move, which makes the browser work out the styles again before
+# the next of those reads. The page defines no --bk-* variable, nor does Bokeh's own CSS,
+# so those reads give '' (unset) here: they are answered so without asking the browser, and a
+# style sheet is written only when its text changes. Where a Bokeh of another make lacks
+# these members the page runs without the shortcut; window.sdof_bokeh_shim says which.
+_BOKEH_SHIM = """
+try {
+  const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
+  const sheet = Bokeh.require('core/dom').InlineStyleSheet.prototype;
+  if (typeof visual._get_css_value === 'function' && typeof sheet._update === 'function') {
+    visual._get_css_value = function(name) { return ''; };
+    const update = sheet._update;
+    sheet._update = function(css) {
+      if (this.el.textContent !== css) { update.call(this, css); }
+    };
+    window.sdof_bokeh_shim = true;
+  } else {
+    window.sdof_bokeh_shim = false;
+  }
+} catch (error) {
+  window.sdof_bokeh_shim = false;
+}
+"""
 # The oscillator's parameters the page sets, with their input's label.
 CONTROLLED = {
     'mass': 'mass m (kg)', 'stiffness': 'stiffness k (N/m)', 'damping': 'damping c (N s/m)',
@@ -84,9 +136,13 @@ CONTROLLED = {
 }
 DEFAULT_KICK = 0.5  # N s
 # A fixed border for the y axis, so that tick labels of another width do not lay the page out
-# again at every frame.
-_PLOT = {'height': 180, 'sizing_mode': 'stretch_width', 'tools': 'pan,wheel_zoom,reset,save',
+# again at every frame. The ranges of the motion's plots are the server's (see _show_ranges),
+# so they have no pan or zoom.
+_PLOT = {'height': 180, 'sizing_mode': 'stretch_width', 'tools': 'save',
          'output_backend': 'canvas', 'min_border_left': 70}
+# The quantities plotted against t, with their axis label and colour.
+_TRACES = (('position', 'q (m)', '#1565c0'), ('velocity', 'dq/dt (m/s)', '#2e7d32'),
+           ('force', 'force (N)', '#6a1b9a'))
 
 
 def _named(name):
@@ -167,24 +223,34 @@ class LivePage:
         self._request.on_change('tags', lambda attr, old, new: self._answer_frame())
         self._done.js_on_change('tags', CustomJS(code='window.sdof_next_frame()'))
         document.js_on_event('document_ready', CustomJS(
-            args={'request': self._request, 'period': frame_period * 1000.0,
-                  'stall': STALL_TIMEOUT * 1000.0}, code=_PACING))
+            args={'request': self._request, 'source': self.source,
+                  'period': frame_period * 1000.0,
+                  'stall': STALL_TIMEOUT * 1000.0}, code=_BOKEH_SHIM + _PACING))
 
     def _plots(self):
-        x_range = DataRange1d(follow='end', follow_interval=self._backend.trace.window,
-                              )
+        # Ranges set by the server with each frame's data, rather than DataRange1d's: those
+        # the browser works out at each paint, which paints some plots again and sends the new
+        # ranges back to the server, a message each way per frame.
+        self.ranges = {name: Range1d(*axis_limits(math.nan, math.nan), name=f'range_{name}')
+                       for name in COLUMNS}
+        self.ranges['t'].update(**dict(zip(('start', 'end'),
+                                           time_limits(None, self._backend.trace.window))))
         plots = []
-        for name, label, colour in (('position', 'q (m)', '#1565c0'),
-                                    ('velocity', 'dq/dt (m/s)', '#2e7d32'),
-                                    ('force', 'force (N)', '#6a1b9a')):
-            plot = figure(x_range=x_range, y_axis_label=label, name=f'plot_{name}', **_PLOT)
+        for name, label, colour in _TRACES:
+            plot = figure(x_range=self.ranges['t'], y_range=self.ranges[name],
+                          y_axis_label=label, name=f'plot_{name}', **_PLOT)
             plot.line('t', name, source=self.source, color=colour, line_width=2)
             plots.append(plot)
+        # One time axis under the three, as on a scope.
+        for plot in plots[:-1]:
+            plot.xaxis.visible = False
         plots[-1].xaxis.axis_label = 't (s)'
         phase = figure(title='phase portrait', x_axis_label='q (m)', y_axis_label='dq/dt (m/s)',
+                       x_range=self.ranges['position'], y_range=self.ranges['velocity'],
                        name='plot_phase', **{**_PLOT, 'height': 280})
         phase.line('position', 'velocity', source=self.source, color='#1565c0')
-        energy = figure(title='stored energy', x_range=x_range, x_axis_label='t (s)',
+        energy = figure(title='stored energy', x_range=self.ranges['t'],
+                        y_range=self.ranges['energy'], x_axis_label='t (s)',
                         y_axis_label='E = m v²/2 + k q²/2 (J)', name='plot_energy',
                         **{**_PLOT, 'height': 280})
         energy.line('t', 'energy', source=self.source, color='#ef6c00', line_width=2)
@@ -295,18 +361,36 @@ class LivePage:
             self._shown[key] = text
             widget.text = text
 
+    def _show_ranges(self, shown):
+        times = shown['t']
+        limits = {'t': time_limits(times[-1] if times else None, self._backend.trace.window)}
+        for name in COLUMNS[1:]:
+            values = shown[name]
+            limits[name] = axis_limits(min(values, default=math.nan),
+                                       max(values, default=math.nan),
+                                       (self.ranges[name].start, self.ranges[name].end))
+        for name, (start, end) in limits.items():
+            if (self.ranges[name].start, self.ranges[name].end) != (start, end):
+                self.ranges[name].update(start=start, end=end)
+
     def _answer_frame(self):
-        try:
-            self._frame()
-        finally:
-            self._done.tags = list(self._request.tags)
+        # Each change is a message of its own: the answer goes first (see _PACING).
+        self._done.tags = list(self._request.tags)
+        self._frame()
 
     def _frame(self):
         data, self._token, complete = self._backend.trace.since(self._token)
+        capacity = self._backend.trace.capacity
+        if complete or data['t']:
+            # Each change is a message of its own: the axes go ahead of the data they are set
+            # for, so that no point is ever drawn beyond its axis.
+            self._show_ranges(data if complete else {
+                name: (list(self.source.data[name]) + data[name])[-capacity:]
+                for name in COLUMNS})
         if complete:
             self.source.data = data
         elif data['t']:
-            self.source.stream(data, rollover=self._backend.trace.capacity)
+            self.source.stream(data, rollover=capacity)
         if data['t']:
             # Whole half seconds: each new text costs the browser a layout of the page.
             latest = math.floor(data['t'][-1] * 2.0) / 2.0

@@ -104,9 +104,21 @@ class PageServer:
         # Imported here: Bokeh and tornado are needed only by a process that serves the page.
         from bokeh.application import Application
         from bokeh.application.handlers.function import FunctionHandler
-        from bokeh.server.server import Server
+        from bokeh.server.server import BaseServer
+        from bokeh.server.tornado import BokehTornado
         from bokeh.settings import settings
+        from tornado.httpserver import HTTPServer
         from tornado.ioloop import IOLoop
+        from tornado.netutil import bind_sockets
+
+        class NoDelayBokehTornado(BokehTornado):
+            # Bokeh sends each message as three websocket frames or more (header, metadata,
+            # content). With Nagle's algorithm, which tornado turns back on for a websocket,
+            # all but the first wait for the browser's delayed ACK: some 40 ms a message, far
+            # longer than a frame of the page.
+            def new_connection(self, protocol, socket, application_context, session):
+                socket.set_nodelay(True)
+                return super().new_connection(protocol, socket, application_context, session)
 
         # BokehJS from this server's /static, whatever BOKEH_RESOURCES says: the page must
         # work with no internet.
@@ -116,18 +128,21 @@ class PageServer:
         try:
             if self.port == 0:
                 self.port = _free_port(self.address)
-            # The websocket is accepted from the names of this machine only, unless the page
-            # is offered to the network: then from any host.
-            origins = (['*'] if self.address not in LOCAL_ADDRESSES else
-                       [f'{host}:{self.port}' for host in ('127.0.0.1', 'localhost')])
-            self._server = Server(
-                {'/': Application(FunctionHandler(self._make_document))}, io_loop=self._loop,
-                address=self.address or None, port=self.port, allow_websocket_origin=origins)
+            sockets = bind_sockets(self.port, self.address or None)
         except (OSError, ValueError) as error:
             self._error = error
             self._ready.set()
             return
-        self.port = self._server.port
+        # The websocket is accepted from the names of this machine only, unless the page is
+        # offered to the network: then from any host.
+        origins = (['*'] if self.address not in LOCAL_ADDRESSES else
+                   [f'{host}:{self.port}' for host in ('127.0.0.1', 'localhost')])
+        application = NoDelayBokehTornado(
+            {'/': Application(FunctionHandler(self._make_document))},
+            extra_websocket_origins=origins)
+        http_server = HTTPServer(application)
+        http_server.add_sockets(sockets)
+        self._server = BaseServer(self._loop, application, http_server)
         self._server.start()
         self._ready.set()
         self._loop.start()
