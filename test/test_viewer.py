@@ -19,7 +19,6 @@ from pathlib import Path
 import re
 import urllib.request
 
-from hypothesis import assume
 from hypothesis import given
 from hypothesis import settings
 from hypothesis import strategies as st
@@ -30,6 +29,7 @@ from sdof_ros.physics.characteristics import UNDERDAMPED
 from sdof_ros.web.live import axis_limits
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import damping_for_ratio
+from sdof_ros.web.live import finite_extent
 from sdof_ros.web.live import KEEP_FRACTION
 from sdof_ros.web.live import model_summary
 from sdof_ros.web.live import pole_points
@@ -102,18 +102,84 @@ def test_axis_limits_are_kept_while_the_data_fill_them():
     assert axis_limits(-1.0, 3.0, shown)[1] >= 3.0          # data beyond: zoom out at once
 
 
-@settings(max_examples=300, deadline=None)
-@given(st.floats(-1e300, 1e300), st.floats(0.0, 1e300))
-def test_axis_limits_hold_the_data_and_stay_put_for_the_same_data(low, span):
-    high = low + span
-    assume(math.isfinite(high))
+@settings(max_examples=500, deadline=None)
+@given(st.floats(allow_nan=False, allow_infinity=False),
+       st.floats(allow_nan=False, allow_infinity=False))
+def test_axis_limits_hold_the_data_and_stay_put_for_the_same_data(first, second):
+    low, high = min(first, second), max(first, second)
     start, end = axis_limits(low, high)
+    assert math.isfinite(start) and math.isfinite(end)
     assert start < end and start <= low and high <= end
-    if high - low > max(1e-9 * max(abs(low), abs(high)), 1e-300):
+    if high - low > max(1e-9 * max(abs(low), abs(high)), 1e-300) and end - start < 1e308:
         # Padded to at most about twice the span, so the same data keep the limits (spans
         # that round to nothing, or whose step underflows, get a span of 2 instead).
         assert (high - low) >= KEEP_FRACTION * (end - start)
     assert axis_limits(low, high, (start, end)) == (start, end)
+
+
+def test_a_flat_signal_with_rounding_noise_keeps_its_limits():
+    # The energy of an undamped motion: constant to the last bits of its value.
+    shown = axis_limits(50.0, 50.0)
+    for noise in (1e-13, 3e-12, 7e-13):
+        assert axis_limits(50.0 - noise, 50.0 + noise, shown) == shown
+
+
+def test_finite_extent_ignores_what_is_not_finite():
+    assert finite_extent([3.0, math.nan, -2.0, math.inf]) == (-2.0, 3.0)
+    assert all(map(math.isnan, finite_extent([math.nan, math.inf])))
+    assert all(map(math.isnan, finite_extent([])))
+
+
+class _Backend:
+    """The viewer's side of a page (see sdof_ros.web.page), with no node behind it."""
+
+    def __init__(self):
+        self.trace = Trace()
+
+    def view(self):
+        return {'parameters': {'mass': 1.0, 'stiffness': 100.0, 'damping': 1.0},
+                'summary': {}, 'timing': None, 'target': '/sdof_oscillator'}
+
+
+def _motion(backend, page, seconds, amplitude, start=0.0):
+    # A decaying swing at 200 samples a second, a frame asked for every 8 samples (25/s).
+    for k in range(int(seconds * 200)):
+        t = start + k / 200.0
+        q = amplitude * math.exp(-0.1 * t) * math.cos(10.0 * t)
+        backend.trace.append(int(round(t * 1e9)), q, -10.0 * q, 0.5 * q, 50.0 * q * q)
+        if k % 8 == 0:
+            page._request.tags = [page._request.tags[0] + 1]   # as the browser asks
+
+
+def _limits(page, name):
+    return page.ranges[name].start, page.ranges[name].end
+
+
+def test_the_page_sets_its_axes_from_the_motion_it_shows():
+    from bokeh.document import Document
+    from sdof_ros.web.page import LivePage
+    backend = _Backend()
+    page = LivePage(Document(), backend)
+    _motion(backend, page, 4.0, 1.0)
+    assert _limits(page, 't') == (0.0, 10.0)       # the first window, until it is full
+    _motion(backend, page, 11.0, 1.0, start=4.0)
+    shown = page.source.data
+    latest = shown['t'][-1]
+    assert latest == pytest.approx(15.0, abs=0.05)    # up to the last frame asked for
+    assert _limits(page, 't') == pytest.approx((latest - 10.0, latest))
+    for name in ('position', 'velocity', 'force', 'energy'):
+        start, end = _limits(page, name)
+        low, high = min(shown[name]), max(shown[name])
+        assert start <= low <= high <= end, name
+        assert high - low >= KEEP_FRACTION * (end - start), name
+    # A reset to a motion a hundred times smaller: the trace starts again, and the axes
+    # close in on it rather than keep the old swing's limits.
+    backend.trace.clear()
+    _motion(backend, page, 1.0, 0.01)
+    start, end = _limits(page, 'position')
+    assert start <= min(page.source.data['position']) and max(page.source.data['position']) <= end
+    assert end - start < 0.05
+    assert _limits(page, 't') == (0.0, 10.0)
 
 
 def test_model_quantities():

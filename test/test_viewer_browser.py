@@ -163,14 +163,20 @@ def test_the_page_follows_and_controls_the_oscillator(page, probe, tmp_path, rec
     # time axis ends at or after the newest time, the position axis holds every q shown.
     frames = page.run('return window.sdof_frames;')
     assert page.wait_for(lambda: page.run('return window.sdof_frames;') > frames + 5)
-    shown = page.run('const d = Bokeh.documents[0]; const s = d.get_model_by_name("trace"); '
-                     'const t = d.get_model_by_name("range_t"); '
-                     'const q = d.get_model_by_name("range_position"); '
-                     'return [s.data.t[s.data.t.length - 1], Math.min(...s.data.position), '
-                     'Math.max(...s.data.position), t.start, t.end, q.start, q.end];')
-    latest, low, high, t_start, t_end, q_start, q_end = shown
-    assert t_end - t_start == pytest.approx(10.0) and t_start <= latest <= t_end, shown
-    assert q_start <= low <= high <= q_end, shown
+    # A range's start and end are two messages, and the data a third: a snapshot taken
+    # between them is asked for again.
+    snapshot = ('const d = Bokeh.documents[0]; const s = d.get_model_by_name("trace"); '
+                'const t = d.get_model_by_name("range_t"); '
+                'const q = d.get_model_by_name("range_position"); '
+                'return [s.data.t[s.data.t.length - 1], Math.min(...s.data.position), '
+                'Math.max(...s.data.position), t.start, t.end, q.start, q.end];')
+
+    def consistent():
+        latest, low, high, t_start, t_end, q_start, q_end = page.run(snapshot)
+        return (t_end - t_start == pytest.approx(10.0) and t_start <= latest <= t_end
+                and q_start <= low <= high <= q_end)
+
+    assert page.wait_for(consistent), page.run(snapshot)
     assert page.wait_for(lambda: 'underdamped' in page.text('regime')), page.text('regime')
 
     # Critical damping for m = 1, k = 100: c = 2 sqrt(k m) = 20, typed into the page.

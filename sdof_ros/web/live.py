@@ -40,7 +40,7 @@ from sdof_ros.physics.characteristics import UNSTABLE_FLUTTER
 from sdof_ros.physics.system import SdofSystem
 
 __all__ = [
-    'axis_limits', 'colour_of', 'COLUMNS', 'damping_for_ratio', 'KEEP_FRACTION',
+    'axis_limits', 'colour_of', 'COLUMNS', 'damping_for_ratio', 'finite_extent', 'KEEP_FRACTION',
     'MAX_POINTS_PER_SECOND', 'model_summary', 'pole_points', 'stored_energy', 'SUMMARY_KEYS',
     'time_limits', 'Trace', 'UNKNOWN_COLOUR', 'WINDOW',
 ]
@@ -188,6 +188,28 @@ def time_limits(latest, window):
     return (end - window, end)
 
 
+def finite_extent(values):
+    """
+    Return the least and the greatest finite value of a sequence.
+
+    Parameters
+    ----------
+    values : sequence of float
+        The values shown on an axis, NaN or infinite ones among them.
+
+    Returns
+    -------
+    tuple of float
+        (low, high); (nan, nan) when no value is finite.
+
+    """
+    array = np.asarray(values, dtype=float)
+    finite = array[np.isfinite(array)]
+    if not finite.size:
+        return (math.nan, math.nan)
+    return (float(finite.min()), float(finite.max()))
+
+
 def axis_limits(low, high, previous=None):
     """
     Return the limits of an axis that shows data from low to high.
@@ -195,43 +217,51 @@ def axis_limits(low, high, previous=None):
     The limits are padded by 5 % of the span on each side and snapped outward to a step of
     1, 2 or 5 times a power of ten, about a fifth of the span. The previous limits are kept
     while they hold the data and the data fill at least KEEP_FRACTION of them. A flat signal
-    gets a span of 2 about its value, as Bokeh's DataRange1d gives it, or of 20 % of its value
-    where that is wider.
+    (a span below 1e-12 of its value) gets a span of 2 about its value, as Bokeh's
+    DataRange1d gives it, or of 20 % of its value where that is wider; previous limits that
+    hold it and are at most 1 / KEEP_FRACTION times that wide are kept.
 
     Parameters
     ----------
     low, high : float
-        The least and the greatest value shown; NaN where there is none.
+        The least and the greatest value shown, low <= high; NaN where there is none.
     previous : tuple of float, optional
         The limits shown now.
 
     Returns
     -------
     tuple of float
-        (start, end), start < end: previous, unchanged, or (-1, 1) without data.
+        (start, end), start < end, both finite: previous, unchanged, or (-1, 1) without data.
+        Values so near the largest float that the padding overflows get no padding.
 
     """
     if not (math.isfinite(low) and math.isfinite(high)):
         return previous if previous is not None else (-1.0, 1.0)
     span = high - low
-    if (previous is not None and previous[0] <= low and high <= previous[1]
-            and span >= KEEP_FRACTION * (previous[1] - previous[0])):
-        return previous
-    if not span > 1e-12 * max(abs(low), abs(high)):
-        half = max(1.0, _FLAT_FRACTION * max(abs(low), abs(high)))
-        return (low - half, high + half)
-    if not math.isfinite(span):   # beyond the largest float: no room to pad
+    flat = not span > 1e-12 * max(abs(low), abs(high))
+    half = max(1.0, _FLAT_FRACTION * max(abs(low), abs(high)))
+    if previous is not None and previous[0] <= low and high <= previous[1]:
+        shown = previous[1] - previous[0]
+        if (shown <= 2.0 * half / KEEP_FRACTION) if flat else (span >= KEEP_FRACTION * shown):
+            return previous
+    if flat:
+        limits = (low - half, high + half)
+    else:
+        unit = span / _TICKS_PER_SPAN
+        step = 10.0 ** math.floor(math.log10(unit)) if unit > 0.0 else 0.0
+        step *= next(factor for factor in (1.0, 2.0, 5.0, 10.0) if step * factor >= unit)
+        if not step > 0.0:            # a span so small that its step underflows
+            return (low - 1.0, high + 1.0)
+        below, above = (low - _PADDING * span) / step, (high + _PADDING * span) / step
+        limits = ((math.floor(below) * step, math.ceil(above) * step)
+                  if math.isfinite(below) and math.isfinite(above) else (math.inf, math.inf))
+    if math.isfinite(limits[0]) and math.isfinite(limits[1]) and limits[0] < limits[1]:
+        return limits
+    # So near the largest float that the padding overflows: the data's own extent, or the
+    # side of a flat value away from the overflow.
+    if low < high:
         return (low, high)
-    unit = span / _TICKS_PER_SPAN
-    step = 10.0 ** math.floor(math.log10(unit)) if unit > 0.0 else 0.0
-    step *= next(factor for factor in (1.0, 2.0, 5.0, 10.0) if step * factor >= unit)
-    if not step > 0.0:            # a span so small that its step underflows
-        return (low - 1.0, high + 1.0)
-    start = math.floor((low - _PADDING * span) / step) * step
-    end = math.ceil((high + _PADDING * span) / step) * step
-    if not (math.isfinite(start) and math.isfinite(end)):
-        return (low, high)
-    return (start, end)
+    return (low - half, low) if low > 0.0 else (low, low + half)
 
 
 def model_summary(pairs):

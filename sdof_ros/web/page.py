@@ -48,6 +48,7 @@ from sdof_ros.web.live import axis_limits
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import COLUMNS
 from sdof_ros.web.live import damping_for_ratio
+from sdof_ros.web.live import finite_extent
 from sdof_ros.web.live import pole_points
 from sdof_ros.web.live import time_limits
 
@@ -62,9 +63,9 @@ FRAME_PERIOD = 0.04  # s
 # (a page that stops answering); a hidden one has no animation frames and asks for none. The
 # asks keep to a grid of periods, which the browser's animation frames round to the nearest
 # (half a frame early at most), so that the frames come at 1 / period on average; a browser
-# that fell behind skips the periods it missed. A request lost on the way is asked again
-# after STALL_TIMEOUT. window.sdof_frames counts the animation frames that showed new motion:
-# the frames the page drew.
+# that fell more than a period behind starts the grid again from now. A request lost on the
+# way is asked again after STALL_TIMEOUT, by a page that is visible. window.sdof_frames
+# counts the animation frames that showed new motion: the frames the page drew.
 _PACING = """
 if (window.sdof_pacing === undefined) {
   window.sdof_pacing = true;
@@ -83,7 +84,7 @@ if (window.sdof_pacing === undefined) {
     const slack = last_tick === null ? 0 : (now - last_tick) / 2;
     last_tick = now;
     if (answered && now >= due - slack) {
-      due = Math.max(due, now - period) + period;
+      due = (now - due > period ? now : due) + period;
       ask();
     }
     const times = source.get_column('t');
@@ -96,7 +97,8 @@ if (window.sdof_pacing === undefined) {
   };
   requestAnimationFrame(tick);
   setInterval(() => {
-    if (performance.now() - window.sdof_asked_at > stall) { ask(); }
+    const lost = performance.now() - window.sdof_asked_at > stall;
+    if (lost && document.visibilityState === 'visible') { ask(); }
   }, stall);
 }
 """
@@ -108,13 +110,15 @@ STALL_TIMEOUT = 2.0  # s
 # sheet even when it did not move, which makes the browser work out the styles again before
 # the next of those reads. The page defines no --bk-* variable, nor does Bokeh's own CSS,
 # so those reads give '' (unset) here: they are answered so without asking the browser, and a
-# style sheet is written only when its text changes. Where a Bokeh of another make lacks
-# these members the page runs without the shortcut; window.sdof_bokeh_shim says which.
+# style sheet is written only when its text changes. Only for BokehJS 3.9, whose code this
+# was checked against (requirements.txt pins it): with another the page runs without the
+# shortcut, window.sdof_bokeh_shim says so, and the browser test fails until it is checked.
 _BOKEH_SHIM = """
 try {
   const visual = Bokeh.require('core/visuals/visual').VisualProperties.prototype;
   const sheet = Bokeh.require('core/dom').InlineStyleSheet.prototype;
-  if (typeof visual._get_css_value === 'function' && typeof sheet._update === 'function') {
+  if (Bokeh.version.startsWith('3.9.') && typeof visual._get_css_value === 'function'
+      && typeof sheet._update === 'function') {
     visual._get_css_value = function(name) { return ''; };
     const update = sheet._update;
     sheet._update = function(css) {
@@ -239,7 +243,9 @@ class LivePage:
         for name, label, colour in _TRACES:
             plot = figure(x_range=self.ranges['t'], y_range=self.ranges[name],
                           y_axis_label=label, name=f'plot_{name}', **_PLOT)
-            plot.line('t', name, source=self.source, color=colour, line_width=2)
+            # One pixel wide, as every line of the page: a browser drawing without a GPU
+            # strokes a wider line as a path to fill, which cost a frame 15 ms against 6.
+            plot.line('t', name, source=self.source, color=colour, line_width=1)
             plots.append(plot)
         # One time axis under the three, as on a scope.
         for plot in plots[:-1]:
@@ -253,10 +259,10 @@ class LivePage:
                         y_range=self.ranges['energy'], x_axis_label='t (s)',
                         y_axis_label='E = m v²/2 + k q²/2 (J)', name='plot_energy',
                         **{**_PLOT, 'height': 280})
-        energy.line('t', 'energy', source=self.source, color='#ef6c00', line_width=2)
+        energy.line('t', 'energy', source=self.source, color='#ef6c00', line_width=1)
         poles = figure(title='poles (s-plane)', x_axis_label='Re s (1/s)',
                        y_axis_label='Im s (rad/s)', name='plot_poles',
-                       **{**_PLOT, 'height': 280})
+                       **{**_PLOT, 'height': 280, 'tools': 'pan,wheel_zoom,reset,save'})
         poles.add_layout(Span(location=0, dimension='height', line_color='#9e9e9e'))
         poles.add_layout(Span(location=0, dimension='width', line_color='#9e9e9e'))
         poles.scatter('real', 'imag', source=self.poles, marker='x', size=14, line_width=3,
@@ -365,9 +371,7 @@ class LivePage:
         times = shown['t']
         limits = {'t': time_limits(times[-1] if times else None, self._backend.trace.window)}
         for name in COLUMNS[1:]:
-            values = shown[name]
-            limits[name] = axis_limits(min(values, default=math.nan),
-                                       max(values, default=math.nan),
+            limits[name] = axis_limits(*finite_extent(shown[name]),
                                        (self.ranges[name].start, self.ranges[name].end))
         for name, (start, end) in limits.items():
             if (self.ranges[name].start, self.ranges[name].end) != (start, end):
@@ -383,7 +387,7 @@ class LivePage:
         capacity = self._backend.trace.capacity
         if complete or data['t']:
             # Each change is a message of its own: the axes go ahead of the data they are set
-            # for, so that no point is ever drawn beyond its axis.
+            # for, so that the newest points are not drawn beyond them.
             self._show_ranges(data if complete else {
                 name: (list(self.source.data[name]) + data[name])[-capacity:]
                 for name in COLUMNS})

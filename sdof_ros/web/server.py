@@ -64,7 +64,10 @@ class PageServer:
     @property
     def url(self):
         """Return the page's address, with the port actually bound."""
-        host = self.address if self.address not in ('', '0.0.0.0', '::') else '127.0.0.1'
+        # Every address of this machine: the page is on its loopback too (IPv6 for '::', which
+        # tornado binds to IPv6 only).
+        host = {'': '127.0.0.1', '0.0.0.0': '127.0.0.1', '::': '::1'}.get(self.address,
+                                                                          self.address)
         if ':' in host:
             host = f'[{host}]'
         return f'http://{host}:{self.port}/'
@@ -116,33 +119,37 @@ class PageServer:
             # content). With Nagle's algorithm, which tornado turns back on for a websocket,
             # all but the first wait for the browser's delayed ACK: some 40 ms a message, far
             # longer than a frame of the page.
-            def new_connection(self, protocol, socket, application_context, session):
-                socket.set_nodelay(True)
-                return super().new_connection(protocol, socket, application_context, session)
+            def new_connection(self, protocol, handler, application_context, session):
+                if handler.ws_connection is not None:   # None: the browser left already
+                    handler.set_nodelay(True)
+                return super().new_connection(protocol, handler, application_context, session)
 
         # BokehJS from this server's /static, whatever BOKEH_RESOURCES says: the page must
         # work with no internet.
         settings.resources.set_value('server')
         asyncio.set_event_loop(asyncio.new_event_loop())
         self._loop = IOLoop.current()
+        sockets = []
         try:
             if self.port == 0:
                 self.port = _free_port(self.address)
             sockets = bind_sockets(self.port, self.address or None)
-        except (OSError, ValueError) as error:
+            # The websocket is accepted from the names of this machine only, unless the page
+            # is offered to the network: then from any host.
+            origins = (['*'] if self.address not in LOCAL_ADDRESSES else
+                       [f'{host}:{self.port}' for host in ('127.0.0.1', 'localhost', '[::1]')])
+            application = NoDelayBokehTornado(
+                {'/': Application(FunctionHandler(self._make_document))},
+                extra_websocket_origins=origins)
+            http_server = HTTPServer(application)
+            http_server.add_sockets(sockets)
+            self._server = BaseServer(self._loop, application, http_server)
+        except Exception as error:  # noqa: B902 - start() reports whatever stopped the server
+            for bound in sockets:
+                bound.close()
             self._error = error
             self._ready.set()
             return
-        # The websocket is accepted from the names of this machine only, unless the page is
-        # offered to the network: then from any host.
-        origins = (['*'] if self.address not in LOCAL_ADDRESSES else
-                   [f'{host}:{self.port}' for host in ('127.0.0.1', 'localhost')])
-        application = NoDelayBokehTornado(
-            {'/': Application(FunctionHandler(self._make_document))},
-            extra_websocket_origins=origins)
-        http_server = HTTPServer(application)
-        http_server.add_sockets(sockets)
-        self._server = BaseServer(self._loop, application, http_server)
         self._server.start()
         self._ready.set()
         self._loop.start()
