@@ -20,6 +20,7 @@ import threading
 
 import pytest
 
+from sdof_ros.realtime.stepping_thread import SHORT_WAIT
 from sdof_ros.realtime.stepping_thread import SteppingThread
 from sdof_ros.realtime.stepping_thread import SWITCH_INTERVAL
 from sdof_ros.realtime.stepping_thread import Wake
@@ -36,6 +37,20 @@ def test_a_wake_set_before_the_wait_ends_it_at_once_and_only_once():
     wake.set()
     assert wake.wait(PROMPTLY) is True
     assert wake.wait(0.001) is False   # the two set() calls woke one wait
+
+
+def test_a_short_wait_sleeps_and_sees_a_wake_set_during_it_when_it_ends():
+    """A wait of at most SHORT_WAIT is a sleep: a set() from another thread meanwhile counts."""
+    wake = Wake()
+    wake.set()
+    assert wake.wait(SHORT_WAIT) is True          # set before: taken without sleeping
+    assert wake.wait(SHORT_WAIT / 10) is False    # nothing set: the whole sleep, then False
+    setter = threading.Timer(SHORT_WAIT / 4, wake.set)
+    setter.start()
+    woken = wake.wait(SHORT_WAIT)
+    setter.join(PROMPTLY)
+    # Set during the sleep (or, on a machine slow enough, just after it): taken exactly once.
+    assert [woken, wake.wait(0.0), wake.wait(0.0)].count(True) == 1
 
 
 def test_a_wake_ends_a_long_wait_from_another_thread():

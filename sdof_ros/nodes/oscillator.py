@@ -17,6 +17,7 @@
 import collections
 import math
 import threading
+import time
 import traceback
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -66,8 +67,9 @@ from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-# Catching up more steps than this in one burst gets a throttled warning.
+# Catching up more steps than this in one burst gets a warning, at most once a period.
 LATE_STEPS_WARNING = 10
+CATCH_UP_WARNING_PERIOD = 5.0  # s
 TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
 # What _check leaves for the change it accepted when that change reads no table.
 _KEEP_TABLE = object()
@@ -115,6 +117,7 @@ class Oscillator(Node):
         self._topic_force = 0.0  # the held sdof/force value in effect at the current stamp
         self._external_force = ExternalForce(values['force_limit'], values['force_timeout'])
         self._reset_pending = False
+        self._next_catch_up_warning = 0.0  # monotonic s
         self._integrator = ExactIntegrator(system_from(values), 1.0 / values['rate'],
                                            values['initial_position'],
                                            values['initial_velocity'],
@@ -190,7 +193,8 @@ class Oscillator(Node):
         """Publish the initial condition at t_0 and start the pacing; on the stepping thread."""
         with self._lock:
             self._stepper.restart()
-            self._publish(self._sim_clock.stamp_ns())
+            self._publish(self._sim_clock.stamp_ns(), self._integrator.position,
+                          self._integrator.velocity)
 
     def step_due(self):
         """
@@ -207,10 +211,13 @@ class Oscillator(Node):
             due = stepper.run_due()
             wait = stepper.wait_time()
             caught_up = due > LATE_STEPS_WARNING and stepper.paced
-        if caught_up:
+        # rclpy's logger looks up its caller's source file at every call, throttled or not:
+        # some 100 us, asked for here at every late wake-up.
+        if caught_up and time.monotonic() >= self._next_catch_up_warning:
+            self._next_catch_up_warning = time.monotonic() + CATCH_UP_WARNING_PERIOD
             self.get_logger().warning(
-                f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz',
-                throttle_duration_sec=5.0)
+                f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz (said at most '
+                f'once in {CATCH_UP_WARNING_PERIOD:g} s)')
         return wait
 
     def stepping_failed(self, error):
@@ -419,18 +426,22 @@ class Oscillator(Node):
 
     def _advance(self):
         """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
+        # The steps of one wake-up run on a cold cache, where each Python call costs a few
+        # us: the state is passed on rather than read again through properties.
         if self._diverged_at is not None:
             return   # the rest of a batch after the step that left state_limit
+        integrator = self._integrator
         if self._reset_pending:
             # The first stamp after a reset carries the initial condition itself.
             self._reset_pending = False
+            position, velocity = integrator.position, integrator.velocity
         else:
-            self._integrator.step(self._topic_force)
+            position, velocity = integrator.step(self._topic_force)
         external_force = self._external_force
         if external_force.pending_impulse:
             # An impulse is a velocity jump I/m at the step boundary.
-            self._integrator.apply_impulse(external_force.take_impulse())
-        position, velocity = self._integrator.position, self._integrator.velocity
+            integrator.apply_impulse(external_force.take_impulse())
+            position, velocity = integrator.position, integrator.velocity
         # Written so that NaN fails too: nothing non-finite or beyond the bound is published.
         if not (-self._state_limit <= position <= self._state_limit
                 and -math.inf < velocity < math.inf):
@@ -438,7 +449,7 @@ class Oscillator(Node):
             return
         stamp_ns = self._sim_clock.advance()
         self._topic_force = external_force.force_now()
-        self._publish(stamp_ns)
+        self._publish(stamp_ns, position, velocity)
 
     def _diverge(self):
         # Called on the stepping thread with the lock held.
@@ -461,9 +472,8 @@ class Oscillator(Node):
         finally:
             self.context.try_shutdown()
 
-    def _publish(self, stamp_ns):
+    def _publish(self, stamp_ns, position, velocity):
         seconds, nanoseconds = divmod(stamp_ns, 1_000_000_000)
-        position, velocity = self._integrator.position, self._integrator.velocity
         # The total external force at this stamp: excitation plus the held topic force.
         effort = self._integrator.excitation_force() + self._topic_force
         self._state_publisher.publish(self._state_serializer.serialize(
@@ -471,11 +481,15 @@ class Oscillator(Node):
         if self._display_every:
             if self._display_countdown > 1:
                 self._display_countdown -= 1
-            # Unless nobody looks: an array, even waking the executor, costs more than a step.
-            elif self._markers_publisher.get_subscription_count():
+            else:
+                # Once a display period whether anyone looks or not: the question costs
+                # several us, a good part of a step at 10 kHz.
                 self._display_countdown = self._display_every
-                self._marker_states.append((seconds, nanoseconds, position, effort))
-                self._markers_due.trigger()
+                # Unless nobody looks: an array, even waking the executor, costs more than a
+                # step.
+                if self._markers_publisher.get_subscription_count():
+                    self._marker_states.append((seconds, nanoseconds, position, effort))
+                    self._markers_due.trigger()
         if self._clock_publisher is not None and self._gate.values['publish_clock']:
             clock = self._clock_message.clock
             clock.sec, clock.nanosec = seconds, nanoseconds

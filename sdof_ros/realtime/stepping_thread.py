@@ -19,11 +19,14 @@ import sys
 import threading
 import time
 
-__all__ = ['SteppingThread', 'SWITCH_INTERVAL', 'Wake']
+__all__ = ['SHORT_WAIT', 'SteppingThread', 'SWITCH_INTERVAL', 'Wake']
 
 # Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
 # thread must not wait that long behind an executor callback at its deadline.
 SWITCH_INTERVAL = 1e-4  # s
+# Waits this short sleep rather than take a lock with a timeout (see Wake): a set() then
+# waits for the end of the sleep, at most this long.
+SHORT_WAIT = 0.002  # s
 
 
 class Wake:
@@ -32,7 +35,11 @@ class Wake:
 
     threading.Event does the same through a Condition in Python code, which at 10 kHz costs a
     few percent of a core; this is one lock taken with a timeout, in C. A wait() taken by a
-    set() consumes it, and several set() before a wait() wake it once.
+    set() consumes it, and several set() before a wait() wake it once. A wait of at most
+    SHORT_WAIT sleeps instead, and sees a set() made meanwhile when it ends: a lock taken
+    with a timeout costs more CPU per wait than a sleep (19-21 us against 13-16 us in a
+    10 kHz loop here, ``benchmarks/bench_sleep.py``), and at 10 kHz the stepping thread
+    waits thousands of times a second.
     """
 
     def __init__(self):
@@ -53,14 +60,20 @@ class Wake:
         Parameters
         ----------
         timeout : float
-            The longest sleep, in s.
+            The longest sleep, in s; one of at most SHORT_WAIT ends at its end even when
+            set() is called during it.
 
         Returns
         -------
         bool
-            True if woken by set().
+            True if woken by set() (or set() was called during a short sleep).
 
         """
+        if timeout <= SHORT_WAIT:
+            if self._asleep.acquire(blocking=False):
+                return True   # set before the wait
+            time.sleep(max(timeout, 0.0))
+            return self._asleep.acquire(blocking=False)
         return self._asleep.acquire(timeout=min(timeout, threading.TIMEOUT_MAX))
 
 
