@@ -14,8 +14,11 @@
 
 """The bringup executable, as `make run` starts it."""
 
+import os
 from pathlib import Path
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
@@ -56,3 +59,23 @@ def test_a_second_ctrl_c_during_shutdown_is_still_clean(launch, probe, executabl
         process.process.send_signal(signal.SIGINT)
     assert process.wait(timeout=20.0) == 0, process.stderr
     assert 'Traceback' not in process.stderr, process.stderr
+
+
+@pytest.mark.parametrize('quieted', [False, True])
+def test_a_task_half_built_by_a_ctrl_c_is_collected_without_a_traceback(quieted):
+    # What a Ctrl-C landing inside rclpy's Task.__init__ leaves behind: a Task without the
+    # attributes its constructor sets, whose __del__ then fails as it is collected. The
+    # runner quiets that one complaint once interrupted (runner._quiet_half_built); without
+    # it the traceback shows, and another object's failure is still reported.
+    install = ('from sdof_ros.nodes import runner; sys.unraisablehook = runner._quiet_half_built'
+               if quieted else 'pass')
+    code = '\n'.join([
+        'import sys', install, 'from rclpy.task import Task',
+        'task = Task.__new__(Task)', 'del task',
+        'class Other:', '    def __del__(self):', '        raise AttributeError("other")',
+        'other = Other()', 'del other'])
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            timeout=120, env={**os.environ, 'PYTHONPATH': str(ROOT)})
+    assert result.returncode == 0, result.stderr
+    assert ('Future.__del__' in result.stderr) is not quieted, result.stderr
+    assert 'other' in result.stderr, result.stderr

@@ -120,7 +120,26 @@ def _one_line(error):
 def _on_first_interrupt(signum, frame):
     _interrupted.set()
     _ignore_further_interrupts()
+    sys.unraisablehook = _quiet_half_built
     raise KeyboardInterrupt
+
+
+def _quiet_half_built(unraisable):
+    """
+    Leave unsaid the complaint of an rclpy future whose constructor a Ctrl-C interrupted.
+
+    The KeyboardInterrupt of a Ctrl-C lands wherever the main thread is, also inside the
+    __init__ of a Task the executor makes for a callback. The half-built Task is collected at
+    once, and its __del__ fails for want of the attributes __init__ never set: "Exception
+    ignored in: <function Future.__del__>" and a traceback, on a clean exit. Installed only
+    after the interruption; anything else is reported as before.
+    """
+    function = unraisable.object
+    if (isinstance(unraisable.exc_value, AttributeError)
+            and getattr(function, '__module__', None) == 'rclpy.task'
+            and getattr(function, '__qualname__', None) == 'Future.__del__'):
+        return
+    sys.__unraisablehook__(unraisable)
 
 
 def _ignore_further_interrupts():
