@@ -112,10 +112,8 @@ class SimulationClock:
             Its stamp, ns.
 
         """
-        # stamp_ns() written out: this runs once per step.
-        self.steps = k = self.steps + 1
-        return self._origin_ns + ((2 * k * self._ns_numerator + self._ns_denominator)
-                                  // (2 * self._ns_denominator))
+        self.steps += 1
+        return self.stamp_ns()
 
 
 class Pacer:
