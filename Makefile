@@ -38,7 +38,7 @@ run: $(INSTALLED)
 	$(VENV)/bin/bringup --ros-args --params-file config/default.yaml
 
 test: $(INSTALLED)
-	$(VENV_PYTHON) -m pytest test -rs --durations=15
+	$(VENV_PYTHON) -m pytest test -rs --durations=15 -n 2
 
 # The benchmark suite (about 35 minutes): figures for docs/benchmarks.md, not pass/fail.
 bench: $(INSTALLED)

@@ -21,11 +21,23 @@ import sys
 import pytest
 
 
+# pytest-xdist's workers (make test runs two): each takes a domain after the run's own.
+_MAX_WORKERS = 4
+
+
 def pytest_configure(config):
     # Each run gets its own domain (1-101: higher ids put DDS ports in the ephemeral range),
-    # so two runs on one machine never see each other's nodes. Set before any rclpy.init.
-    os.environ['ROS_DOMAIN_ID'] = os.environ.get(
-        'SDOF_TEST_DOMAIN_ID', str(random.SystemRandom().randint(1, 101)))
+    # so two runs on one machine never see each other's nodes, nor two workers of one run.
+    # Chosen once by the run, which its workers inherit; set before any rclpy.init.
+    worker = getattr(config, 'workerinput', {}).get('workerid')   # 'gw0', 'gw1'...
+    if worker is None:
+        os.environ['SDOF_TEST_DOMAIN_BASE'] = os.environ.get(
+            'SDOF_TEST_DOMAIN_ID', str(random.SystemRandom().randint(1, 101 - _MAX_WORKERS)))
+        os.environ['ROS_DOMAIN_ID'] = os.environ['SDOF_TEST_DOMAIN_BASE']
+    else:
+        index = int(worker.removeprefix('gw')) % _MAX_WORKERS
+        os.environ['ROS_DOMAIN_ID'] = str(
+            (int(os.environ['SDOF_TEST_DOMAIN_BASE']) + index) % 101 + 1)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     os.environ.pop('ROS_STATIC_PEERS', None)
     # The PyPI wheels set no AMENT_PREFIX_PATH; the ament index of this environment is here.

@@ -238,6 +238,8 @@ def axis_limits(low, high, previous=None):
     if not (math.isfinite(low) and math.isfinite(high)):
         return previous if previous is not None else (-1.0, 1.0)
     span = high - low
+    if not math.isfinite(span):   # wider than the largest float: no room to pad
+        return (low, high)
     flat = not span > 1e-12 * max(abs(low), abs(high))
     half = max(1.0, _FLAT_FRACTION * max(abs(low), abs(high)))
     if previous is not None and previous[0] <= low and high <= previous[1]:
