@@ -16,7 +16,9 @@
 
 import bisect
 import os
+import re
 import signal
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -178,3 +180,40 @@ def test_a_rate_it_cannot_keep_is_logged_and_warned(launch, probe):
     assert float(values['lateness_p99_us']) <= float(values['lateness_max_us'])
     assert process.interrupt() == 0
     assert 'Traceback' not in process.stderr, process.stderr
+
+
+def _catch_up_warnings(stderr):
+    # rclpy's console format: [WARN] [<seconds since the epoch>] [<node>]: <message>.
+    return [float(match.group(1)) for match in
+            re.finditer(r'\[WARN\] \[(\d+\.\d+)\] \[sdof_oscillator\]: caught up', stderr)]
+
+
+def test_a_late_burst_is_warned_at_most_once_a_period(launch, probe):
+    from sdof_ros.nodes.oscillator import CATCH_UP_WARNING_PERIOD
+    from sdof_ros.nodes.oscillator import LATE_STEPS_WARNING
+    rate_hz = 100.0
+    process = launch('oscillator', ros_arguments=['-p', f'rate:={rate_hz}'])
+    recorder = Recorder(probe)
+    assert probe.spin_until(lambda: len(recorder.messages) > 10, 30.0), process.stderr
+
+    def stop_for(seconds):
+        # 0.3 s at 100 Hz: 30 steps late, more than LATE_STEPS_WARNING and less than the
+        # backlog dropped (MAX_LAG, 1 s), so they are caught up in one burst when it goes on.
+        assert seconds * rate_hz > LATE_STEPS_WARNING
+        os.kill(process.process.pid, signal.SIGSTOP)
+        try:
+            probe.spin_for(seconds)
+        finally:
+            os.kill(process.process.pid, signal.SIGCONT)
+
+    stop_for(0.3)
+    assert probe.spin_until(lambda: _catch_up_warnings(process.stderr), 30.0), process.stderr
+    stop_for(0.3)   # a second burst, most likely within the period: not said again
+    first = _catch_up_warnings(process.stderr)[0]
+    assert probe.spin_until(lambda: time.time() > first + CATCH_UP_WARNING_PERIOD + 0.5, 30.0)
+    stop_for(0.3)   # a burst a period after the last warning is said again
+    assert probe.spin_until(lambda: len(_catch_up_warnings(process.stderr)) >= 2, 30.0), \
+        process.stderr
+    said = _catch_up_warnings(process.stderr)
+    assert all(later - earlier >= CATCH_UP_WARNING_PERIOD - 0.01
+               for earlier, later in zip(said, said[1:])), said

@@ -124,6 +124,19 @@ def test_a_flat_signal_with_rounding_noise_keeps_its_limits():
         assert axis_limits(50.0 - noise, 50.0 + noise, shown) == shown
 
 
+def test_the_trace_gives_the_extent_of_what_it_keeps():
+    trace = Trace(window=1.0, points_per_second=10.0)   # 11 samples kept
+    assert all(map(math.isnan, trace.extents()['position']))
+    for k in range(30):   # wraps around twice: only the last 11 count
+        trace.append(k * 100_000_000, float(k), -float(k), 0.0, math.nan if k == 29 else k)
+    extents = trace.extents()
+    assert extents['t'] == pytest.approx((1.9, 2.9))
+    assert extents['position'] == (19.0, 29.0) and extents['velocity'] == (-29.0, -19.0)
+    assert extents['energy'] == (19.0, 28.0)            # the NaN left out
+    trace.clear()
+    assert all(map(math.isnan, trace.extents()['t']))
+
+
 def test_finite_extent_ignores_what_is_not_finite():
     assert finite_extent([3.0, math.nan, -2.0, math.inf]) == (-2.0, 3.0)
     assert all(map(math.isnan, finite_extent([math.nan, math.inf])))

@@ -376,6 +376,20 @@ class Trace:
             self._count += 1
             return True
 
+    def extents(self):
+        """
+        Return the least and the greatest finite value of each column of the samples kept.
+
+        Returns
+        -------
+        dict
+            COLUMNS to (low, high); (nan, nan) for a column with no finite value.
+
+        """
+        with self._lock:
+            kept = self._data[:, :min(self._count, self.capacity)]
+            return {name: finite_extent(kept[i]) for i, name in enumerate(COLUMNS)}
+
     def since(self, token):
         """
         Return the samples kept since a reader last asked, oldest first.

@@ -48,7 +48,6 @@ from sdof_ros.web.live import axis_limits
 from sdof_ros.web.live import colour_of
 from sdof_ros.web.live import COLUMNS
 from sdof_ros.web.live import damping_for_ratio
-from sdof_ros.web.live import finite_extent
 from sdof_ros.web.live import pole_points
 from sdof_ros.web.live import time_limits
 
@@ -103,8 +102,8 @@ if (window.sdof_pacing === undefined) {
 }
 """
 STALL_TIMEOUT = 2.0  # s
-# Two costs of BokehJS 3.9 at every paint, which this page does not need (measured in
-# docs/benchmarks.md: 16 against 23 frames/s). Every visual property (a line's colour, a tick
+# Two costs of BokehJS 3.9 at every paint, which this page does not need (docs/benchmarks.md:
+# without this, 19-20 frames/s against 24 on the same host). Every visual property (a line's colour, a tick
 # label's font...) is read through getComputedStyle first, in case a --bk-* CSS variable
 # overrides it (bokeh/bokeh#15286); and every renderer writes its position into a style
 # sheet even when it did not move, which makes the browser work out the styles again before
@@ -235,10 +234,10 @@ class LivePage:
         # Ranges set by the server with each frame's data, rather than DataRange1d's: those
         # the browser works out at each paint, which paints some plots again and sends the new
         # ranges back to the server, a message each way per frame.
-        self.ranges = {name: Range1d(*axis_limits(math.nan, math.nan), name=f'range_{name}')
-                       for name in COLUMNS}
-        self.ranges['t'].update(**dict(zip(('start', 'end'),
-                                           time_limits(None, self._backend.trace.window))))
+        self.ranges = {
+            name: Range1d(*(time_limits(None, self._backend.trace.window) if name == 't'
+                            else axis_limits(math.nan, math.nan)), name=f'range_{name}')
+            for name in COLUMNS}
         plots = []
         for name, label, colour in _TRACES:
             plot = figure(x_range=self.ranges['t'], y_range=self.ranges[name],
@@ -367,11 +366,15 @@ class LivePage:
             self._shown[key] = text
             widget.text = text
 
-    def _show_ranges(self, shown):
-        times = shown['t']
-        limits = {'t': time_limits(times[-1] if times else None, self._backend.trace.window)}
+    def _show_ranges(self):
+        # From the trace, which holds what the page shows once this frame's data are on it,
+        # and perhaps a few samples more: the axes then hold those too.
+        trace = self._backend.trace
+        extents = trace.extents()
+        latest = extents['t'][1]
+        limits = {'t': time_limits(latest if math.isfinite(latest) else None, trace.window)}
         for name in COLUMNS[1:]:
-            limits[name] = axis_limits(*finite_extent(shown[name]),
+            limits[name] = axis_limits(*extents[name],
                                        (self.ranges[name].start, self.ranges[name].end))
         for name, (start, end) in limits.items():
             if (self.ranges[name].start, self.ranges[name].end) != (start, end):
@@ -384,17 +387,14 @@ class LivePage:
 
     def _frame(self):
         data, self._token, complete = self._backend.trace.since(self._token)
-        capacity = self._backend.trace.capacity
         if complete or data['t']:
             # Each change is a message of its own: the axes go ahead of the data they are set
             # for, so that the newest points are not drawn beyond them.
-            self._show_ranges(data if complete else {
-                name: (list(self.source.data[name]) + data[name])[-capacity:]
-                for name in COLUMNS})
+            self._show_ranges()
         if complete:
             self.source.data = data
         elif data['t']:
-            self.source.stream(data, rollover=capacity)
+            self.source.stream(data, rollover=self._backend.trace.capacity)
         if data['t']:
             # Whole half seconds: each new text costs the browser a layout of the page.
             latest = math.floor(data['t'][-1] * 2.0) / 2.0
