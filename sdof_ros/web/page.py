@@ -103,10 +103,10 @@ if (window.sdof_pacing === undefined) {
 """
 STALL_TIMEOUT = 2.0  # s
 # Two costs of BokehJS 3.9 at every paint, which this page does not need (docs/benchmarks.md:
-# without this, 19-20 frames/s against 24 on the same host). Every visual property (a line's colour, a tick
-# label's font...) is read through getComputedStyle first, in case a --bk-* CSS variable
-# overrides it (bokeh/bokeh#15286); and every renderer writes its position into a style
-# sheet even when it did not move, which makes the browser work out the styles again before
+# without this, 19-20 frames/s against 24 on the same host). Every visual property (a line's
+# colour, a tick label's font...) is read through getComputedStyle first, in case a --bk-* CSS
+# variable overrides it (bokeh/bokeh#15286); and every renderer writes its position into a
+# style sheet even when it did not move, which makes the browser work out the styles again before
 # the next of those reads. The page defines no --bk-* variable, nor does Bokeh's own CSS,
 # so those reads give '' (unset) here: they are answered so without asking the browser, and a
 # style sheet is written only when its text changes. Only for BokehJS 3.9, whose code this
