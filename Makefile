@@ -40,13 +40,14 @@ run: $(INSTALLED)
 test: $(INSTALLED)
 	$(VENV_PYTHON) -m pytest test -rs --durations=15 -n 2
 
-# The benchmark suite (about 35 minutes): figures for docs/benchmarks.md, not pass/fail.
+# The benchmark suite (about 40 minutes): figures for docs/benchmarks.md, not pass/fail.
 bench: $(INSTALLED)
 	$(VENV_PYTHON) benchmarks/bench_sleep.py
 	$(VENV_PYTHON) benchmarks/bench_integrator.py
 	$(VENV_PYTHON) benchmarks/bench_offline.py
 	$(VENV_PYTHON) benchmarks/bench_latency.py
 	$(VENV_PYTHON) benchmarks/bench_rates.py
+	$(VENV_PYTHON) benchmarks/bench_floor_ratio.py
 	$(VENV_PYTHON) benchmarks/bench_diagnostics.py
 	$(VENV_PYTHON) benchmarks/bench_liveness.py
 	$(VENV_PYTHON) benchmarks/bench_group.py

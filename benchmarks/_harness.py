@@ -82,15 +82,16 @@ class Listener:
     A node spun by rclpy's EventsExecutor on a background thread.
 
     Its subscriptions are made by `setup(node)` before spinning starts: the EventsExecutor
-    does not take new entities from another thread while it spins.
+    does not take new entities from another thread while it spins. It joins the domain of
+    ROS_DOMAIN_ID unless given another.
     """
 
-    def __init__(self, setup, name='bench_listener'):
+    def __init__(self, setup, name='bench_listener', domain_id=None):
         import rclpy
         from rclpy.context import Context
         from rclpy.experimental import EventsExecutor
         self.context = Context()
-        rclpy.init(context=self.context)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node(name, context=self.context)
         setup(self.node)
         self.executor = EventsExecutor(context=self.context)

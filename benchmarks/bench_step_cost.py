@@ -22,23 +22,24 @@ not started: each piece of what its stepping thread does per step is called --st
 a tight loop, and its mean cost printed, warm (the caches hot, as at 10 kHz; a step run cold
 after a sleep costs more). Beside them, what the floor (benchmarks/timer_publisher.py
 --executor thread) does per step: one integrator step, one serialization, one publish. The
-sleep and wake-up that pace both are not in these figures: bench_sleep.py has them.
+last piece is a whole wake-up with one step due: Stepper.run_due on the node's step and lock,
+against a clock that always reads just past the next deadline. The sleep and wake-up that pace
+both are not in these figures: bench_sleep.py has them.
 """
 
 import argparse
-import time
+import timeit
 
 import rclpy
 
 
-def cost(function, steps):
-    """Return the mean seconds of one call of function()."""
+def cost(function, steps, repeats=5):
+    """Return the mean seconds of one call of function(), the least of several runs."""
     for _ in range(min(steps, 1000)):
         function()
-    begin = time.perf_counter()
-    for _ in range(steps):
-        function()
-    return (time.perf_counter() - begin) / steps
+    # The least, as timeit advises: what is above it is the host's doing (a VM's vCPU is
+    # taken away for whole milliseconds), not the code's.
+    return min(timeit.timeit(function, number=steps) for _ in range(repeats)) / steps
 
 
 def main():
@@ -50,6 +51,7 @@ def main():
     options = parser.parse_args()
     isolate()
     from sdof_ros.nodes.oscillator import Oscillator
+    from sdof_ros.realtime.stepper import Stepper
     rclpy.init()
     node = Oscillator(parameter_overrides=[
         rclpy.parameter.Parameter('rate', value=10000.0),
@@ -60,12 +62,15 @@ def main():
         publisher = node._state_publisher
         data = serializer.serialize(1, 2, 0.1, 0.2, 0.3)
         lock = node._lock
-        stepper = node._stepper
-        stepper.restart()
+        node._stepper.restart()
 
-        def locked_step():
-            with lock:
-                node._advance()
+        stepping = []  # the stepper, once made: its clock reads 0 until then
+
+        def just_past_the_deadline():
+            return stepping[0].next_deadline() + 1e-7 if stepping else 0.0
+
+        wake_up = Stepper(node._advance, 10000.0, 1.0, now=just_past_the_deadline, lock=lock)
+        stepping.append(wake_up)
 
         pieces = [
             ('integrator.step (exact, 2 states)', lambda: integrator.step(0.0)),
@@ -76,7 +81,8 @@ def main():
              lambda: (node._external_force.pending_impulse, node._external_force.force_now())),
             ('simulation clock advance', node._sim_clock.advance),
             ('the whole _advance (step, checks, publish)', node._advance),
-            ('_advance with the lock taken', locked_step),
+            ('a wake-up with one step due (run_due: lock, deadline, lateness, _advance)',
+             wake_up.run_due),
         ]
         rows = []
         figures = {}
@@ -87,8 +93,8 @@ def main():
                  + figures['serialize the state (patch stamp and 3 doubles)']
                  + figures['publish the serialized state'])
         rows.append(['the floor per step (step + serialize + publish)', f'{floor * 1e6:.2f}'])
-        rows.append(['the oscillator beyond the floor',
-                     f'{(figures["_advance with the lock taken"] - floor) * 1e6:.2f}'])
+        wake = figures['a wake-up with one step due (run_due: lock, deadline, lateness, _advance)']
+        rows.append(['the oscillator beyond the floor', f'{(wake - floor) * 1e6:.2f}'])
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

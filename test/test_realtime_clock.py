@@ -12,11 +12,14 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Uniform stamps and drift-free pacing."""
+"""Uniform stamps on the simulation clock."""
 
+from fractions import Fraction
+
+from hypothesis import given
+from hypothesis import strategies as st
 import pytest
 
-from sdof_ros.realtime.clock import Pacer
 from sdof_ros.realtime.clock import SimulationClock
 
 
@@ -46,41 +49,18 @@ def test_rate_change_starts_a_new_grid_at_the_current_stamp():
         clock.set_rate(0.0)
 
 
-class FakeMonotonic:
-
-    def __init__(self):
-        self.now = 100.0
-
-    def __call__(self):
-        return self.now
+# Rates of a whole number of ns a step, which take the clock's shortcut, and any other.
+rates_hz = st.one_of(st.sampled_from([1.0, 250.0, 1000.0, 1024.0, 10_000.0, 1e9]),
+                     st.floats(1e-3, 1e7))
 
 
-def test_pacer_catches_up_late_steps_without_drift():
-    now = FakeMonotonic()
-    pacer = Pacer(0.01, now=now)
-    assert pacer.due() == 0
-    assert pacer.next_deadline() == pytest.approx(100.01)
-    now.now = 100.0101
-    assert pacer.due() == 1
-    pacer.mark_done()
-    # Stalled for 55 ms: five steps are due at once, and the next deadline stays on the grid.
-    now.now = 100.0651
-    assert pacer.due() == 5
-    pacer.mark_done(5)
-    assert pacer.next_deadline() == pytest.approx(100.07)
-    assert pacer.deadline(3) == pytest.approx(100.09)
-    assert pacer.period == 0.01
-
-
-def test_a_loop_woken_at_the_next_deadline_finds_that_step_due():
-    # (now - start) // period alone can round below k at deadline k, e.g. at 1000.01 s for
-    # start 1000 s and period 10 ms; a loop woken there would find nothing due, and no wait.
-    now = FakeMonotonic()
-    pacer = Pacer(0.01, now=now)
-    for _ in range(1000):
-        now.now = pacer.next_deadline()
-        assert pacer.due() == 1
-        pacer.mark_done()
-        # Between two deadlines nothing is due, however the subtraction rounds.
-        now.now = pacer.next_deadline() - 1e-9
-        assert pacer.due() == 0
+@given(start_ns=st.integers(0, 2 ** 63), rate_hz=rates_hz, first_step=st.integers(0, 2 ** 40))
+def test_each_step_is_stamped_as_the_grid_rounds_it(start_ns, rate_hz, first_step):
+    # advance() has a shortcut of its own for speed: it must agree with stamp_ns(k), and both
+    # with t_0 + k / rate rounded half up, worked out here in exact fractions.
+    clock = SimulationClock(start_ns, rate_hz)
+    clock.steps = first_step
+    for _ in range(5):
+        stamp = clock.advance()
+        exact = Fraction(clock.steps) * 10 ** 9 / Fraction(rate_hz)
+        assert stamp == clock.stamp_ns(clock.steps) == start_ns + int(exact + Fraction(1, 2))

@@ -17,6 +17,7 @@
 import math
 import sys
 import threading
+import time
 
 import pytest
 
@@ -37,20 +38,6 @@ def test_a_wake_set_before_the_wait_ends_it_at_once_and_only_once():
     wake.set()
     assert wake.wait(PROMPTLY) is True
     assert wake.wait(0.001) is False   # the two set() calls woke one wait
-
-
-def test_a_short_wait_sleeps_and_sees_a_wake_set_during_it_when_it_ends():
-    """A wait of at most SHORT_WAIT is a sleep: a set() from another thread meanwhile counts."""
-    wake = Wake()
-    wake.set()
-    assert wake.wait(SHORT_WAIT) is True          # set before: taken without sleeping
-    assert wake.wait(SHORT_WAIT / 10) is False    # nothing set: the whole sleep, then False
-    setter = threading.Timer(SHORT_WAIT / 4, wake.set)
-    setter.start()
-    woken = wake.wait(SHORT_WAIT)
-    setter.join(PROMPTLY)
-    # Set during the sleep (or, on a machine slow enough, just after it): taken exactly once.
-    assert [woken, wake.wait(0.0), wake.wait(0.0)].count(True) == 1
 
 
 def test_a_wake_ends_a_long_wait_from_another_thread():
@@ -75,8 +62,9 @@ def test_a_wait_without_end_is_allowed():
 class Member:
     """A stepped object that counts its calls and waits `wait` s between them."""
 
-    def __init__(self, wait, failing_after=None):
+    def __init__(self, wait, failing_after=None, first_waits=()):
         self.wait = wait
+        self._first_waits = list(first_waits)  # the waits of its first calls, then `wait`
         self.calls = 0
         self.began = threading.Event()
         self.called = threading.Event()
@@ -92,7 +80,7 @@ class Member:
         self.called.set()
         if self._failing_after is not None and self.calls > self._failing_after:
             raise ValueError('stepped too far')
-        return self.wait
+        return 1, (self._first_waits.pop(0) if self._first_waits else self.wait)
 
     def stepping_failed(self, error):
         self.failure = error
@@ -139,5 +127,23 @@ def test_an_exception_in_a_member_is_handed_to_it_and_ends_the_thread():
         assert member.failed.wait(PROMPTLY)
         assert isinstance(member.failure, ValueError)
         assert member.calls == 4
+    finally:
+        thread.stop()
+
+
+def test_a_short_wait_is_a_sleep_that_keeps_a_wake_for_the_next_long_one():
+    """A set() is never lost: one made before or during a short sleep ends the next long wait."""
+    # Set before the thread runs, so with no timing assumption: the first wait is at most
+    # SHORT_WAIT, a sleep that leaves the wake-up call for the long wait after it.
+    member = Member(wait=3600.0, first_waits=[SHORT_WAIT / 2])
+    thread = SteppingThread([member])
+    thread.wake.set()
+    thread.start()
+    try:
+        # Called after the sleep, then after the long wait that the kept set() ended.
+        end = time.monotonic() + PROMPTLY
+        while member.calls < 3 and time.monotonic() < end:
+            time.sleep(0.01)
+        assert member.calls == 3
     finally:
         thread.stop()

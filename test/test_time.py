@@ -190,16 +190,16 @@ def _catch_up_warnings(stderr):
 
 def test_a_late_burst_is_warned_at_most_once_a_period(launch, probe):
     from sdof_ros.nodes.oscillator import CATCH_UP_WARNING_PERIOD
-    from sdof_ros.nodes.oscillator import LATE_STEPS_WARNING
+    from sdof_ros.realtime.stepper import CATCH_UP_STEPS
     rate_hz = 100.0
     process = launch('oscillator', ros_arguments=['-p', f'rate:={rate_hz}'])
     recorder = Recorder(probe)
     assert probe.spin_until(lambda: len(recorder.messages) > 10, 30.0), process.stderr
 
     def stop_for(seconds):
-        # 0.3 s at 100 Hz: 30 steps late, more than LATE_STEPS_WARNING and less than the
+        # 0.3 s at 100 Hz: 30 steps late, more than CATCH_UP_STEPS and less than the
         # backlog dropped (MAX_LAG, 1 s), so they are caught up in one burst when it goes on.
-        assert seconds * rate_hz > LATE_STEPS_WARNING
+        assert seconds * rate_hz > CATCH_UP_STEPS
         os.kill(process.process.pid, signal.SIGSTOP)
         try:
             probe.spin_for(seconds)

@@ -67,8 +67,7 @@ from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-# Catching up more steps than this in one burst gets a warning, at most once a period.
-LATE_STEPS_WARNING = 10
+# Catching up more than stepper.CATCH_UP_STEPS in one burst is said at most once a period.
 CATCH_UP_WARNING_PERIOD = 5.0  # s
 TIMING_PERIOD = 1.0  # s between timing reports on /diagnostics
 # What _check leaves for the change it accepted when that change reads no table.
@@ -126,7 +125,12 @@ class Oscillator(Node):
         start_ns = 0 if values['publish_clock'] else self.get_clock().now().nanoseconds
         self._sim_clock = SimulationClock(start_ns, values['rate'])
         self._stepper = Stepper(self._advance, values['rate'], values['real_time_factor'],
-                                on_drop=self._on_backlog_dropped)
+                                on_drop=self._on_backlog_dropped, lock=self._lock,
+                                on_catch_up=self._warn_caught_up)
+        # Run the steps that are due, under the lock: what the stepping thread calls at each
+        # wake-up, the stepper's own method (one Python call less at 1 kHz and above, where
+        # every call is a few us on a cold cache).
+        self.step_due = self._stepper.run_due
         # The state is published as bytes serialized once and patched per step, a third of
         # the cost of publishing a message object.
         self._state_serializer = StateSerializer(values['joint_name'])
@@ -196,29 +200,15 @@ class Oscillator(Node):
             self._publish(self._sim_clock.stamp_ns(), self._integrator.position,
                           self._integrator.velocity)
 
-    def step_due(self):
-        """
-        Run the steps that are due; on the stepping thread.
-
-        Returns
-        -------
-        float
-            Seconds until the next deadline (<= 0: one has passed; 0 when running flat out).
-
-        """
-        with self._lock:
-            stepper = self._stepper
-            due = stepper.run_due()
-            wait = stepper.wait_time()
-            caught_up = due > LATE_STEPS_WARNING and stepper.paced
-        # rclpy's logger looks up its caller's source file at every call, throttled or not:
-        # some 100 us, asked for here at every late wake-up.
-        if caught_up and time.monotonic() >= self._next_catch_up_warning:
+    def _warn_caught_up(self, due):
+        # Called by the stepper, on the stepping thread, with the lock held. rclpy's logger
+        # looks up its caller's source file at every call, throttled or not: some 100 us,
+        # asked for here at every late wake-up.
+        if time.monotonic() >= self._next_catch_up_warning:
             self._next_catch_up_warning = time.monotonic() + CATCH_UP_WARNING_PERIOD
             self.get_logger().warning(
                 f'caught up {due} late steps at {self._sim_clock.rate_hz:g} Hz (said at most '
                 f'once in {CATCH_UP_WARNING_PERIOD:g} s)')
-        return wait
 
     def stepping_failed(self, error):
         """
@@ -427,9 +417,8 @@ class Oscillator(Node):
     def _advance(self):
         """Step from t_k to t_k+1 holding f_k, then publish the state and force at t_k+1."""
         # The steps of one wake-up run on a cold cache, where each Python call costs a few
-        # us: the state is passed on rather than read again through properties.
-        if self._diverged_at is not None:
-            return   # the rest of a batch after the step that left state_limit
+        # us: the state is passed on rather than read again through properties. No step
+        # follows the one that left state_limit: it pauses the stepper, which ends the batch.
         integrator = self._integrator
         if self._reset_pending:
             # The first stamp after a reset carries the initial condition itself.
@@ -443,8 +432,7 @@ class Oscillator(Node):
             integrator.apply_impulse(external_force.take_impulse())
             position, velocity = integrator.position, integrator.velocity
         # Written so that NaN fails too: nothing non-finite or beyond the bound is published.
-        if not (-self._state_limit <= position <= self._state_limit
-                and -math.inf < velocity < math.inf):
+        if not (abs(position) <= self._state_limit and abs(velocity) < math.inf):
             self._diverge()
             return
         stamp_ns = self._sim_clock.advance()

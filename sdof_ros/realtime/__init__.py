@@ -15,10 +15,9 @@
 """
 Real-time stepping without rclpy.
 
-- :mod:`sdof_ros.realtime.clock`: the simulation clock (uniform stamps) and the Pacer
-  (drift-free deadlines).
-- :mod:`sdof_ros.realtime.stepper`: the paced stepping loop with its backlog policy and its
-  timing statistics (TimingReport).
+- :mod:`sdof_ros.realtime.clock`: the simulation clock (uniform stamps).
+- :mod:`sdof_ros.realtime.stepper`: the paced stepping loop: drift-free deadlines, the backlog
+  policy and the timing statistics (TimingReport).
 - :mod:`sdof_ros.realtime.stepping_thread`: the thread that steps one or several such loops
   (several oscillators of one process share one).
 - :mod:`sdof_ros.realtime.force_hold`: message screening, the held external force and the

@@ -12,10 +12,9 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Simulation time on a uniform grid, and drift-free pacing of it against a wall clock."""
+"""Simulation time on a uniform grid, in integer nanoseconds."""
 
 from fractions import Fraction
-import time
 
 NANOSECONDS_PER_SECOND = 10 ** 9
 
@@ -81,6 +80,9 @@ class SimulationClock:
         self._rate = rate
         self._ns_numerator = NANOSECONDS_PER_SECOND * rate.denominator
         self._ns_denominator = rate.numerator
+        # A whole number of ns a step (1 kHz, 10 kHz...) needs no rounding; else None.
+        whole, remainder = divmod(self._ns_numerator, self._ns_denominator)
+        self._period_ns = None if remainder else whole
 
     def stamp_ns(self, steps=None):
         """
@@ -98,6 +100,8 @@ class SimulationClock:
 
         """
         k = self.steps if steps is None else steps
+        if self._period_ns is not None:
+            return self._origin_ns + k * self._period_ns
         # Round half up in integers: exact for any k, unlike float arithmetic past 2**53 ns.
         offset = (2 * k * self._ns_numerator + self._ns_denominator) // (2 * self._ns_denominator)
         return self._origin_ns + offset
@@ -112,120 +116,8 @@ class SimulationClock:
             Its stamp, ns.
 
         """
-        self.steps += 1
-        return self.stamp_ns()
-
-
-class Pacer:
-    """
-    Deadlines for a periodic loop, against a monotonic clock, without drift.
-
-    Deadline k is start + k * period, so a late step does not push the later ones back: the
-    caller runs every step whose deadline has passed (catching up), then waits for the next.
-
-    Parameters
-    ----------
-    period : float
-        Wall-clock seconds between deadlines, > 0.
-    now : callable, optional
-        The monotonic clock, in seconds; time.monotonic by default.
-
-    Raises
-    ------
-    ValueError
-        If period is not > 0.
-
-    """
-
-    def __init__(self, period, now=time.monotonic):
-        self._now = now
-        self.restart(period)
-
-    @property
-    def period(self):
-        """Return the wall-clock period between deadlines, in seconds."""
-        return self._period
-
-    def restart(self, period):
-        """
-        Start counting deadlines from now with a (new) period.
-
-        Parameters
-        ----------
-        period : float
-            Wall-clock seconds between deadlines, > 0.
-
-        Raises
-        ------
-        ValueError
-            If period is not > 0.
-
-        """
-        if not period > 0.0:
-            raise ValueError(f'period must be > 0 s, got {period!r}')
-        self._period = period
-        self._start = self._now()
-        self.deadlines_met = 0
-
-    def due(self):
-        """
-        Return how many deadlines have passed and are not yet run.
-
-        Returns
-        -------
-        int
-            The count of deadlines k (as deadline() computes them) at or before now, less
-            those marked done; never negative.
-
-        """
-        now = self._now()
-        start, period = self._start, self._period
-        passed = int((now - start) // period)
-        # The quotient may round either way; settle on the deadlines themselves, so that a
-        # caller woken exactly at next_deadline() finds that step due.
-        if start + (passed + 1) * period <= now:
-            passed += 1
-        elif start + passed * period > now:
-            passed -= 1
-        return max(0, passed - self.deadlines_met)
-
-    def mark_done(self, count=1):
-        """
-        Record that due steps have been run.
-
-        Parameters
-        ----------
-        count : int, optional
-            How many; one by default.
-
-        """
-        self.deadlines_met += count
-
-    def deadline(self, ahead=1):
-        """
-        Return the deadline of a step not yet run.
-
-        Parameters
-        ----------
-        ahead : int, optional
-            Which: 1 (the default) is the step after the last one run.
-
-        Returns
-        -------
-        float
-            Its monotonic time, s.
-
-        """
-        return self._start + (self.deadlines_met + ahead) * self._period
-
-    def next_deadline(self):
-        """
-        Return the deadline of the next step not yet run.
-
-        Returns
-        -------
-        float
-            Its monotonic time, s.
-
-        """
-        return self._start + (self.deadlines_met + 1) * self._period
+        k = self.steps = self.steps + 1
+        if self._period_ns is not None:
+            # As stamp_ns(k) gives it, without the call: this runs at every step.
+            return self._origin_ns + k * self._period_ns
+        return self.stamp_ns(k)

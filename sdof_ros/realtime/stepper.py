@@ -15,11 +15,11 @@
 """The paced stepping loop: deadlines, the backlog policy and the timing statistics."""
 
 from dataclasses import dataclass
+import math
+import threading
 import time
 
 import numpy as np
-
-from sdof_ros.realtime.clock import Pacer
 
 # The caller's lock is released between batches, so parameters and services are served even
 # when the loop runs flat out (real_time_factor 0) or is catching up.
@@ -28,6 +28,7 @@ MAX_STEPS_PER_BATCH = 1000
 # the wall clock (stamps stay uniform) instead of bursting to catch up.
 MAX_LAG = 1.0  # s
 BEHIND_RATIO = 0.98  # an achieved step rate below this share of the target is reported
+CATCH_UP_STEPS = 10  # a batch of more late steps than this is reported (on_catch_up)
 PAUSED_POLL_PERIOD = 0.02  # s
 
 
@@ -101,8 +102,8 @@ class Stepper:
     current step are dropped (counted in slipped_steps) and the loop goes on from the latest
     deadline. A real_time_factor of 0 runs batches of MAX_STEPS_PER_BATCH steps flat out.
 
-    The object is not thread-safe: a caller sharing it between threads holds its own lock
-    around every call, and releases it while it waits.
+    run_due holds the lock it is given while it steps, and releases it between batches; a
+    caller sharing the stepper between threads holds the same lock around its other calls.
 
     Parameters
     ----------
@@ -116,6 +117,12 @@ class Stepper:
         The monotonic clock, in seconds; time.monotonic by default.
     on_drop : callable, optional
         Called as on_drop(dropped_steps, backlog_s) when a backlog is dropped.
+    lock : threading.Lock, optional
+        Held by run_due around its batch (the step function's state is the caller's); a
+        lock of its own by default.
+    on_catch_up : callable, optional
+        Called as on_catch_up(steps) after a paced batch of more than CATCH_UP_STEPS late
+        steps. Both callbacks are called with the lock held.
 
     Raises
     ------
@@ -124,11 +131,13 @@ class Stepper:
 
     """
 
-    def __init__(self, step, rate_hz, real_time_factor, now=time.monotonic, on_drop=None):
+    def __init__(self, step, rate_hz, real_time_factor, now=time.monotonic, on_drop=None,
+                 lock=None, on_catch_up=None):
         self._step = step
         self._now = now
         self._on_drop = on_drop
-        self._pacer = None  # made at the first paced restart: flat out has no deadlines
+        self._lock = threading.Lock() if lock is None else lock
+        self._on_catch_up = on_catch_up
         self.paused = False
         self.steps_done = 0
         self.slipped_steps = 0
@@ -148,6 +157,11 @@ class Stepper:
     def paced(self):
         """Return whether steps wait for their deadlines (real_time_factor > 0)."""
         return self._paced
+
+    @property
+    def period(self):
+        """Return the wall-clock seconds between deadlines; inf when running flat out."""
+        return self._period
 
     def set_pacing(self, rate_hz, real_time_factor):
         """
@@ -173,20 +187,19 @@ class Stepper:
         self._rate_hz = float(rate_hz)
         self._real_time_factor = float(real_time_factor)
         self._paced = self._real_time_factor > 0.0
+        self._period = 1.0 / self._rate_hz / self._real_time_factor if self._paced else math.inf
+        # A backlog of one step is never dropped: the current step always runs.
+        # Rounded from the rate itself: MAX_LAG / period truncates 2999.9999 to 2999.
+        self._backlog_limit = max(1, round(MAX_LAG * self._rate_hz * self._real_time_factor))
         self.restart()
 
     def restart(self):
         """Count deadlines from now (the time paused or before is not caught up), new window."""
-        if self._paced:
-            period = 1.0 / self._rate_hz / self._real_time_factor
-            if self._pacer is None:
-                self._pacer = Pacer(period, now=self._now)
-            else:
-                self._pacer.restart(period)
-            # A backlog of one step is never dropped: the current step always runs.
-            # Rounded from the rate itself: MAX_LAG / period truncates 2999.9999 to 2999.
-            self._backlog_limit = max(1, round(MAX_LAG * self._rate_hz * self._real_time_factor))
-        self._window = (self._now(), self.steps_done, self.slipped_steps)
+        now = self._now()
+        self._start = now
+        self._deadlines_met = 0
+        self._next_deadline = now + self._period
+        self._window = (now, self.steps_done, self.slipped_steps)
         self._lateness = []
 
     def set_paused(self, paused):
@@ -204,67 +217,125 @@ class Stepper:
             self.restart()
         self.paused = bool(paused)
 
-    def run_due(self):
+    def next_deadline(self):
         """
-        Run the steps due now, dropping a backlog deeper than MAX_LAG.
-
-        Returns
-        -------
-        int
-            How many steps ran (at most MAX_STEPS_PER_BATCH).
-
-        """
-        if self.paused:
-            return 0
-        step = self._step
-        if not self._paced:
-            ran = 0
-            while ran < MAX_STEPS_PER_BATCH and not self.paused:
-                step()
-                ran += 1
-            self.steps_done += ran
-            return ran
-        pacer = self._pacer
-        due = pacer.due()
-        if due > self._backlog_limit:
-            dropped = due - 1
-            pacer.mark_done(dropped)
-            self.slipped_steps += dropped
-            if self._on_drop is not None:
-                self._on_drop(dropped, dropped * pacer.period)
-            due = 1
-        elif due > MAX_STEPS_PER_BATCH:
-            due = MAX_STEPS_PER_BATCH
-        # Bound once per batch: the loop below is the per-step cost of the node.
-        now, deadline, record = self._now, pacer.deadline, self._lateness.append
-        for ahead in range(1, due + 1):
-            step()
-            record(now() - deadline(ahead))
-            if self.paused:
-                # The step stopped the stepping (a motion that diverged): the rest of the
-                # batch is not run, nor counted.
-                due = ahead
-                break
-        pacer.mark_done(due)
-        self.steps_done += due
-        return due
-
-    def wait_time(self):
-        """
-        Return how long to wait before calling run_due again.
+        Return the deadline of the next step not yet run.
 
         Returns
         -------
         float
+            start + k x period for that step k, monotonic s; inf when running flat out.
+
+        """
+        return self._next_deadline
+
+    def due(self, now):
+        """
+        Return how many deadlines have passed and are not yet run.
+
+        Parameters
+        ----------
+        now : float
+            The monotonic time, s.
+
+        Returns
+        -------
+        int
+            The count of deadlines k (start + k x period) at or before now, less
+            those run; never negative; 0 when paused or running flat out.
+
+        """
+        if self.paused or not self._paced:
+            return 0
+        start, period = self._start, self._period
+        passed = int((now - start) // period)
+        # The quotient may round either way; settle on the deadlines themselves, so that a
+        # caller woken exactly at a deadline finds that step due.
+        if start + (passed + 1) * period <= now:
+            passed += 1
+        elif start + passed * period > now:
+            passed -= 1
+        return max(0, passed - self._deadlines_met)
+
+    def run_due(self):
+        """
+        Run the steps due now, dropping a backlog deeper than MAX_LAG.
+
+        The whole of a wake-up in one call: at 1 kHz each wake-up runs on a cold cache, where
+        every further Python call costs microseconds.
+
+        Returns
+        -------
+        ran : int
+            How many steps ran (at most MAX_STEPS_PER_BATCH).
+        wait : float
             Seconds until the next deadline (<= 0 when one has passed already), 0 when
             running flat out, PAUSED_POLL_PERIOD when paused.
 
         """
-        if self.paused:
-            return PAUSED_POLL_PERIOD
-        if not self._paced:
-            return 0.0
-        return self._pacer.next_deadline() - self._now()
+        lock = self._lock
+        # Taken by hand rather than in a with statement, a third cheaper (0.2 against 0.3 us).
+        lock.acquire()
+        try:
+            if self.paused:
+                return 0, PAUSED_POLL_PERIOD
+            step = self._step
+            if not self._paced:
+                ran = 0
+                while ran < MAX_STEPS_PER_BATCH and not self.paused:
+                    step()
+                    ran += 1
+                self.steps_done += ran
+                return ran, (PAUSED_POLL_PERIOD if self.paused else 0.0)
+            clock = self._now
+            now = clock()
+            deadline = self._next_deadline
+            if now < deadline:
+                return 0, deadline - now
+            period = self._period
+            if now < deadline + period:
+                # One step due, the common case: run as the batch below runs it, in a third of
+                # the bytecode.
+                step()
+                now = clock()
+                self._lateness.append(now - deadline)
+                self.steps_done += 1
+                met = self._deadlines_met = self._deadlines_met + 1
+                self._next_deadline = deadline = self._start + (met + 1) * period
+                return 1, (PAUSED_POLL_PERIOD if self.paused else deadline - now)
+            return self._run_batch(self.due(now))
+        finally:
+            lock.release()
+
+    def _run_batch(self, due):
+        start, period, met = self._start, self._period, self._deadlines_met
+        if due > self._backlog_limit:
+            dropped = due - 1
+            met += dropped
+            self.slipped_steps += dropped
+            if self._on_drop is not None:
+                self._on_drop(dropped, dropped * period)
+            due = 1
+        elif due > MAX_STEPS_PER_BATCH:
+            due = MAX_STEPS_PER_BATCH
+        step, clock, record = self._step, self._now, self._lateness.append
+        for k in range(met + 1, met + due + 1):
+            step()
+            now = clock()
+            record(now - (start + k * period))
+            if self.paused:
+                # The step stopped the stepping (a motion that diverged): the rest of the
+                # batch is not run, nor counted.
+                due = k - met
+                break
+        met += due
+        self._deadlines_met = met
+        self.steps_done += due
+        # Each deadline from the grid itself, not a running sum, so none drifts.
+        self._next_deadline = deadline = start + (met + 1) * period
+        if due > CATCH_UP_STEPS and self._on_catch_up is not None:
+            self._on_catch_up(due)
+        return due, (PAUSED_POLL_PERIOD if self.paused else deadline - now)
 
     def end_window(self):
         """

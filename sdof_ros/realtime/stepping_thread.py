@@ -24,8 +24,10 @@ __all__ = ['SHORT_WAIT', 'SteppingThread', 'SWITCH_INTERVAL', 'Wake']
 # Python hands the GIL to a waiting thread only after this long (5 ms by default). The stepping
 # thread must not wait that long behind an executor callback at its deadline.
 SWITCH_INTERVAL = 1e-4  # s
-# Waits this short sleep rather than take a lock with a timeout (see Wake): a set() then
-# waits for the end of the sleep, at most this long.
+# Waits this short are a sleep rather than a Wake: a lock taken with a timeout costs more CPU
+# per wait than a sleep (19-21 us against 13-16 us in a 10 kHz loop here,
+# benchmarks/bench_sleep.py), and at 1 kHz and above every wait is this short. A set() then
+# takes effect when the sleep ends, at most this late.
 SHORT_WAIT = 0.002  # s
 
 
@@ -35,11 +37,7 @@ class Wake:
 
     threading.Event does the same through a Condition in Python code, which at 10 kHz costs a
     few percent of a core; this is one lock taken with a timeout, in C. A wait() taken by a
-    set() consumes it, and several set() before a wait() wake it once. A wait of at most
-    SHORT_WAIT sleeps instead, and sees a set() made meanwhile when it ends: a lock taken
-    with a timeout costs more CPU per wait than a sleep (19-21 us against 13-16 us in a
-    10 kHz loop here, ``benchmarks/bench_sleep.py``), and at 10 kHz the stepping thread
-    waits thousands of times a second.
+    set() consumes it, and several set() before a wait() wake it once.
     """
 
     def __init__(self):
@@ -60,21 +58,15 @@ class Wake:
         Parameters
         ----------
         timeout : float
-            The longest sleep, in s; one of at most SHORT_WAIT ends at its end even when
-            set() is called during it.
+            The longest sleep, in s.
 
         Returns
         -------
         bool
-            True if woken by set() (or set() was called during a short sleep).
+            True if woken by set().
 
         """
-        if timeout <= SHORT_WAIT:
-            if self._asleep.acquire(blocking=False):
-                return True   # set before the wait
-            time.sleep(max(timeout, 0.0))
-            return self._asleep.acquire(blocking=False)
-        return self._asleep.acquire(timeout=min(timeout, threading.TIMEOUT_MAX))
+        return self._asleep.acquire(timeout=min(max(timeout, 0.0), threading.TIMEOUT_MAX))
 
 
 class SteppingThread:
@@ -86,8 +78,8 @@ class SteppingThread:
     offers three methods, all called on this thread:
 
     - ``begin_stepping()``: once, before the first step;
-    - ``step_due()``: run what is due, return the seconds until its next deadline (0 when it
-      runs flat out);
+    - ``step_due()``: run what is due, return (steps run, seconds until its next deadline,
+      0 when it runs flat out), as ``Stepper.run_due`` does;
     - ``stepping_failed(error)``: the exception step_due raised; the thread then ends.
 
     Parameters
@@ -105,14 +97,14 @@ class SteppingThread:
         # Set by a member whenever its pacing changes, so a thread asleep until an old
         # deadline wakes at once.
         self.wake = Wake()
-        self._stop = threading.Event()
+        self._stopping = False  # a flag, not an Event: read at every wake-up
         self._thread = None
         self._previous_switch_interval = None
 
     @property
     def stopping(self):
         """Return whether stop() was called."""
-        return self._stop.is_set()
+        return self._stopping
 
     def start(self):
         """Start the thread, once (later calls do nothing); the switch interval goes down."""
@@ -125,7 +117,7 @@ class SteppingThread:
 
     def stop(self):
         """Stop the thread, wait for it and restore the switch interval (again: no-op)."""
-        self._stop.set()
+        self._stopping = True
         self.wake.set()
         if self._thread is not None and self._thread is not threading.current_thread():
             self._thread.join()
@@ -136,20 +128,32 @@ class SteppingThread:
     def _run(self):
         _name_os_thread(self._name)
         members = self._members
-        member = None
+        failing = [None]  # the member whose call raised
+
+        def step_all():
+            wait = float('inf')
+            for member in members:
+                failing[0] = member
+                wait = min(wait, member.step_due()[1])
+            return None, wait
+
+        # Bound once: at 1 kHz every pass of the loop below runs on a cold cache, where each
+        # attribute and call costs a microsecond or more.
+        step_due = members[0].step_due if len(members) == 1 else step_all
+        sleep, wake = time.sleep, self.wake.wait
         try:
             for member in members:
+                failing[0] = member
                 member.begin_stepping()
-            while not self._stop.is_set():
-                wait = float('inf')
-                for member in members:
-                    wait = min(wait, member.step_due())
-                if wait > 0.0:
-                    self.wake.wait(wait)
+            while not self._stopping:
+                ran, wait = step_due()
+                if wait > SHORT_WAIT:
+                    wake(wait)
                 else:
-                    time.sleep(0)  # flat out: let the executor thread have the GIL
+                    # 0 when flat out: lets the executor thread have the GIL.
+                    sleep(wait if wait > 0.0 else 0.0)
         except Exception as error:  # noqa: B902 - whatever stops the stepping must be told
-            member.stepping_failed(error)
+            failing[0].stepping_failed(error)
 
 
 def _name_os_thread(name):
