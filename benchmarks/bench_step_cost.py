@@ -93,8 +93,13 @@ def main():
                  + figures['serialize the state (patch stamp and 3 doubles)']
                  + figures['publish the serialized state'])
         rows.append(['the floor per step (step + serialize + publish)', f'{floor * 1e6:.2f}'])
+        # The wake-up reads its stand-in clock twice, a Python function where the node reads
+        # time.monotonic, as the floor also does twice a step.
+        fake_clock = cost(just_past_the_deadline, options.steps)
+        rows.append(["the wake-up's stand-in clock, read twice", f'{2 * fake_clock * 1e6:.2f}'])
         wake = figures['a wake-up with one step due (run_due: lock, deadline, lateness, _advance)']
-        rows.append(['the oscillator beyond the floor', f'{(wake - floor) * 1e6:.2f}'])
+        rows.append(['the oscillator beyond the floor (stand-in clock not counted)',
+                     f'{(wake - 2 * fake_clock - floor) * 1e6:.2f}'])
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -50,12 +50,13 @@ def test_rate_change_starts_a_new_grid_at_the_current_stamp():
 
 
 # Rates of a whole number of ns a step, which take the clock's shortcut, and any other.
-rates_hz = st.one_of(st.sampled_from([1.0, 250.0, 1000.0, 1024.0, 10_000.0, 1e9]),
+rates_hz = st.one_of(st.sampled_from([1.0, 250.0, 1000.0, 2000.0, 10_000.0, 1e9]),
                      st.floats(1e-3, 1e7))
 
 
 @given(start_ns=st.integers(0, 2 ** 63), rate_hz=rates_hz, first_step=st.integers(0, 2 ** 40))
 def test_each_step_is_stamped_as_the_grid_rounds_it(start_ns, rate_hz, first_step):
+    # 1024 Hz (976562.5 ns) and most drawn floats take the rounding instead.
     # advance() has a shortcut of its own for speed: it must agree with stamp_ns(k), and both
     # with t_0 + k / rate rounded half up, worked out here in exact fractions.
     clock = SimulationClock(start_ns, rate_hz)

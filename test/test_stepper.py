@@ -216,6 +216,12 @@ def test_a_rate_change_restarts_the_deadlines_and_the_window():
         stepper.set_pacing(0.0, 1.0)
     with pytest.raises(ValueError):
         stepper.set_pacing(100.0, -1.0)
+    for rate_hz, real_time_factor in ((float('inf'), 1.0), (100.0, float('inf')),
+                                      (float('nan'), 1.0), (100.0, float('nan'))):
+        with pytest.raises(ValueError):
+            stepper.set_pacing(rate_hz, real_time_factor)
+    # A refused pacing keeps the one in force.
+    assert stepper.rate_hz == 1000.0 and stepper.real_time_factor == 1.0
 
 
 @pytest.mark.parametrize('real_time_factor', [1.0, 0.0])
@@ -300,3 +306,39 @@ def test_steps_run_under_the_lock_and_a_long_catch_up_is_reported():
     assert caught_up == [CATCH_UP_STEPS + 1]
     assert held and all(held)
     assert not lock.locked()   # released between batches
+
+
+def test_a_single_due_step_that_pauses_the_stepping_says_to_poll():
+    # One step due takes run_due's short path: it counts the step and, paused by it, asks to
+    # be polled rather than to wait for the next deadline.
+    clock = FakeMonotonic()
+    steppers = []
+
+    def step():
+        steppers[0].set_paused(True)
+
+    stepper = Stepper(step, 100.0, 1.0, now=clock)
+    steppers.append(stepper)
+    clock.now += 1.5 / 100.0
+    assert stepper.run_due() == (1, PAUSED_POLL_PERIOD)
+    assert stepper.steps_done == 1 and len(stepper.end_window().lateness_s) == 1
+
+
+def test_a_dropped_backlog_is_reported_under_the_lock_and_is_no_catch_up():
+    clock = FakeMonotonic()
+    lock = threading.Lock()
+    drops, caught_up = [], []
+    stepper = Stepper(lambda: None, 100.0, 1.0, now=clock, lock=lock,
+                      on_drop=lambda steps, seconds: drops.append(lock.locked()),
+                      on_catch_up=caught_up.append)
+    clock.now += 2.0   # 200 steps: past MAX_LAG, so all but the current one are dropped
+    assert stepper.run_due()[0] == 1
+    assert drops == [True] and caught_up == []
+
+
+def test_flat_out_batches_are_no_catch_up():
+    caught_up = []
+    stepper = Stepper(lambda: None, 100.0, 0.0, now=FakeMonotonic(),
+                      on_catch_up=caught_up.append)
+    assert stepper.run_due()[0] == MAX_STEPS_PER_BATCH
+    assert caught_up == []

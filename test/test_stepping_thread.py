@@ -132,7 +132,7 @@ def test_an_exception_in_a_member_is_handed_to_it_and_ends_the_thread():
 
 
 def test_a_short_wait_is_a_sleep_that_keeps_a_wake_for_the_next_long_one():
-    """A set() is never lost: one made before or during a short sleep ends the next long wait."""
+    """A set() is never lost: one made while the thread's waits are short ends a long one."""
     # Set before the thread runs, so with no timing assumption: the first wait is at most
     # SHORT_WAIT, a sleep that leaves the wake-up call for the long wait after it.
     member = Member(wait=3600.0, first_waits=[SHORT_WAIT / 2])

@@ -127,7 +127,7 @@ class Stepper:
     Raises
     ------
     ValueError
-        If rate_hz is not > 0.
+        If rate_hz is not > 0 and finite, or real_time_factor not >= 0 and finite.
 
     """
 
@@ -177,13 +177,13 @@ class Stepper:
         Raises
         ------
         ValueError
-            If rate_hz is not > 0 or real_time_factor is < 0.
+            If rate_hz is not > 0 and finite, or real_time_factor not >= 0 and finite.
 
         """
-        if not rate_hz > 0.0:
-            raise ValueError(f'rate must be > 0 Hz, got {rate_hz!r}')
-        if not real_time_factor >= 0.0:
-            raise ValueError(f'real_time_factor must be >= 0, got {real_time_factor!r}')
+        if not 0.0 < rate_hz < math.inf:
+            raise ValueError(f'rate must be > 0 Hz and finite, got {rate_hz!r}')
+        if not 0.0 <= real_time_factor < math.inf:
+            raise ValueError(f'real_time_factor must be >= 0 and finite, got {real_time_factor!r}')
         self._rate_hz = float(rate_hz)
         self._real_time_factor = float(real_time_factor)
         self._paced = self._real_time_factor > 0.0
@@ -308,6 +308,7 @@ class Stepper:
             lock.release()
 
     def _run_batch(self, due):
+        # Called with due >= 1 (a deadline has passed), so the loop sets now.
         start, period, met = self._start, self._period, self._deadlines_met
         if due > self._backlog_limit:
             dropped = due - 1

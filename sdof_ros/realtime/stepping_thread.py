@@ -95,7 +95,7 @@ class SteppingThread:
         self._members = list(members)
         self._name = name
         # Set by a member whenever its pacing changes, so a thread asleep until an old
-        # deadline wakes at once.
+        # deadline wakes at once (from a short sleep, at its end: at most SHORT_WAIT later).
         self.wake = Wake()
         self._stopping = False  # a flag, not an Event: read at every wake-up
         self._thread = None
