@@ -83,6 +83,16 @@ def test_the_time_axis_shows_the_first_window_then_the_last():
     assert time_limits(12.5, 10.0) == (2.5, 12.5)
 
 
+@pytest.mark.parametrize('low, high', [(0.0, 5e-321), (1e-320, 2e-320), (-5e-324, 5e-324),
+                                       (0.0, 5e-323), (1e-300, 1e-300 + 5e-321)])
+def test_axis_limits_hold_a_motion_decayed_to_subnormal_numbers(low, high):
+    # Found in the browser test: a critically damped motion decays to some 1e-320 in about
+    # 75 s, and a fifth of its span had no power-of-ten step that reached it (StopIteration).
+    start, end = axis_limits(low, high)
+    assert math.isfinite(start) and math.isfinite(end)
+    assert start <= low <= high <= end and start < end
+
+
 def test_axis_limits_are_padded_and_snapped_to_a_step_of_one_two_or_five():
     assert axis_limits(-0.93, 1.02) == pytest.approx((-1.5, 1.5))   # steps of 0.5
     assert axis_limits(0.0, 37.0) == pytest.approx((-10.0, 40.0))    # steps of 10

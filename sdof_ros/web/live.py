@@ -251,7 +251,10 @@ def axis_limits(low, high, previous=None):
     else:
         unit = span / _TICKS_PER_SPAN
         step = 10.0 ** math.floor(math.log10(unit)) if unit > 0.0 else 0.0
-        step *= next(factor for factor in (1.0, 2.0, 5.0, 10.0) if step * factor >= unit)
+        # None of the factors reaches a subnormal unit (1e-321: a motion decayed for minutes)
+        # whose power of ten lost its precision.
+        step *= next((factor for factor in (1.0, 2.0, 5.0, 10.0) if step * factor >= unit),
+                     0.0)
         if not step > 0.0:            # a span so small that its step underflows
             return (low - 1.0, high + 1.0)
         below, above = (low - _PADDING * span) / step, (high + _PADDING * span) / step
