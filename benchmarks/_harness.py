@@ -38,10 +38,12 @@ def isolate():
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
 
 
-def start(command):
-    """Start a process with its output in pipes; return the Popen."""
+def start(command, domain_id=None):
+    """Start a process with its output in pipes, in another DDS domain if given; return it."""
+    env = dict(os.environ) if domain_id is None else {**os.environ,
+                                                      'ROS_DOMAIN_ID': str(domain_id)}
     return subprocess.Popen([str(part) for part in command], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=os.environ)
+                            stderr=subprocess.PIPE, text=True, env=env)
 
 
 def stop(process, timeout=20.0):

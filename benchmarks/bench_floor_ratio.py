@@ -64,16 +64,6 @@ def run_time_seconds(pid):
     return total * 1e-9
 
 
-def start_in_domain(command, domain_id):
-    """Start a process in a DDS domain of its own; return the Popen."""
-    saved = os.environ['ROS_DOMAIN_ID']
-    os.environ['ROS_DOMAIN_ID'] = str(domain_id)
-    try:
-        return start(command)
-    finally:
-        os.environ['ROS_DOMAIN_ID'] = saved
-
-
 def measure_round(rate, duration, domains, oscillator_first, subscribe):
     """Run both at once for one window; return their CPU shares and achieved rates."""
     from diagnostic_msgs.msg import DiagnosticArray
@@ -104,9 +94,9 @@ def measure_round(rate, duration, domains, oscillator_first, subscribe):
     try:
         for name in order:
             if subscribe:
-                subscribers[name] = start_in_domain(
-                    [BIN / 'python', HERE / 'state_subscriber.py'], domains[name])
-            processes[name] = start_in_domain(commands[name], domains[name])
+                subscribers[name] = start([BIN / 'python', HERE / 'state_subscriber.py'],
+                                          domain_id=domains[name])
+            processes[name] = start(commands[name], domain_id=domains[name])
         for name in order:
             listener = listeners[name]
             if not listener.wait_for(
